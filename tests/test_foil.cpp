@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
+#include <algorithm>
 
 #include "hydro/foil.hpp"
 #include "hydro/naca0012_polar.hpp"
@@ -129,4 +131,49 @@ TEST(FoilCirculatoryForce, LiftAndDragDirectionsFollowDocumentedConventions) {
   EXPECT_NEAR(level.fz, 0.0, 1e-12);
   // Drag = 0.5 rho V^2 S cd0.
   EXPECT_NEAR(-level.fx, 0.5 * 1025.0 * 4.0 * naca0012_section(0.0).cd, 1e-9);
+}
+
+// The simulator reads the coefficients from FoilCoefficientTable (PCHIP, 0.1 deg). It
+// must reproduce the lifting-line solution it replaces over the whole circle, stall and reversed
+// flow included, for the default and a calibrated-like foil. Where the exact solution is smooth
+// (it varies by < 0.01 over one node spacing either side), 2.5e-4 — a quarter of the polar's
+// resolution of 1e-3 — where an error of one node in alpha would be ~5e-3. At the stall break
+// (~18.6 deg) the exact fixed-slope iteration drops cl from 0.88 to 0.28 within 0.3 deg (the
+// lifting-line equation folds there); the table smooths that drop over one node spacing, so there
+// it must stay within the exact values found within one spacing either side.
+TEST(FiniteSpanFoil, TableReproducesTheLiftingLineSolutionOverTheFullCircle) {
+  constexpr int N = 36000;  // 0.01 deg samples
+  constexpr int W = 10;     // one node spacing (0.1 deg) in samples
+  for (double kL : {1.0, 0.9146}) {
+    FoilModelParams p;
+    p.lift_factor = kL;
+    const FoilCoefficientTable table(p);
+    std::vector<FoilCoefficients> ex(N + 1);
+    std::vector<double> al(N + 1);
+    for (int i = 0; i <= N; ++i) {
+      al[i] = -M_PI + 1e-7 + i * ((2.0 * M_PI - 2e-7) / N);
+      ex[i] = finite_span_coefficients(al[i], p);
+    }
+    double worst_smooth = 0.0;
+    int outside = 0;
+    for (int i = 0; i <= N; ++i) {
+      const FoilCoefficients t = table(al[i]);
+      const double tv[3] = {t.cl, t.cd, t.cm};
+      double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+      for (int j = std::max(0, i - W); j <= std::min(N, i + W); ++j) {
+        const double v[3] = {ex[j].cl, ex[j].cd, ex[j].cm};
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+      }
+      const double ev[3] = {ex[i].cl, ex[i].cd, ex[i].cm};
+      for (int k = 0; k < 3; ++k) {
+        if (hi[k] - lo[k] < 0.01) worst_smooth = std::max(worst_smooth, std::abs(tv[k] - ev[k]));
+        if (tv[k] < lo[k] - 2e-4 || tv[k] > hi[k] + 2e-4) ++outside;
+      }
+    }
+    std::cout << "[measured] table max abs error where smooth (k_L " << kL << "): " << worst_smooth << "\n";
+    EXPECT_LT(worst_smooth, 2.5e-4);
+    EXPECT_EQ(outside, 0);
+    // Angles outside [-pi, pi] wrap.
+    EXPECT_NEAR(table(0.3 + 2.0 * M_PI).cl, table(0.3).cl, 1e-12);
+  }
 }

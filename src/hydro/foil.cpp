@@ -1,6 +1,11 @@
 #include "hydro/foil.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 namespace wavecat {
 
@@ -28,6 +33,68 @@ FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p
   return out;
 }
 
+FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
+  FoilModelParams p = p_in;
+  p.table = nullptr;
+  const double h = 2.0 * M_PI / kIntervals;
+  nodes_.resize(kIntervals + 1);
+  for (int i = 0; i <= kIntervals; ++i) {
+    // The end nodes sit just inside -pi and +pi so the wrap does not mix the two sides.
+    const double a = std::clamp(-M_PI + i * h, -M_PI + 1e-9, M_PI - 1e-9);
+    const FoilCoefficients c = finite_span_coefficients(a, p);
+    const double v[4] = {c.cl, c.cd, c.cm, c.alpha_effective};
+    for (int k = 0; k < 4; ++k) nodes_[i].v[k] = v[k];
+  }
+  // Fritsch-Carlson (PCHIP) slopes: harmonic mean of the neighbouring secants, zero at a local
+  // extremum, so the interpolant never overshoots the node values (the stall break stays a
+  // monotone drop instead of ringing).
+  for (int i = 0; i <= kIntervals; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const double dl = i > 0 ? (nodes_[i].v[k] - nodes_[i - 1].v[k]) / h : 0.0;
+      const double dr = i < kIntervals ? (nodes_[i + 1].v[k] - nodes_[i].v[k]) / h : 0.0;
+      double d = 0.0;
+      if (i == 0) d = dr;
+      else if (i == kIntervals) d = dl;
+      else if (dl * dr > 0.0) d = 2.0 * dl * dr / (dl + dr);
+      nodes_[i].d[k] = d;
+    }
+  }
+}
+
+FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
+  if (!(alpha >= -M_PI && alpha <= M_PI)) alpha = std::remainder(alpha, 2.0 * M_PI);
+  const double h = 2.0 * M_PI / kIntervals;
+  const double x = (alpha + M_PI) / h;
+  const int i = std::clamp(static_cast<int>(x), 0, kIntervals - 1);
+  const double t = x - i, t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = (t3 - 2 * t2 + t) * h, h01 = -2 * t3 + 3 * t2,
+               h11 = (t3 - t2) * h;
+  const Node& a = nodes_[i];
+  const Node& b = nodes_[i + 1];
+  double r[4];
+  for (int k = 0; k < 4; ++k) r[k] = h00 * a.v[k] + h10 * a.d[k] + h01 * b.v[k] + h11 * b.d[k];
+  FoilCoefficients c;
+  c.cl = r[0];
+  c.cd = r[1];
+  c.cm = r[2];
+  c.alpha_effective = r[3];
+  return c;
+}
+
+std::shared_ptr<const FoilCoefficientTable> foil_coefficient_table(const FoilModelParams& p) {
+  using Key = std::tuple<double, double, double, double>;
+  static std::mutex mu;
+  static std::map<Key, std::shared_ptr<const FoilCoefficientTable>> cache;
+  const Key key{p.aspect_ratio, p.span_efficiency, p.lift_factor, p.drag_factor};
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 256) cache.clear();  // live models keep their own tables
+  auto t = std::make_shared<const FoilCoefficientTable>(p);
+  cache.emplace(key, t);
+  return t;
+}
+
 FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double area, double chord,
                             double rho, const FoilModelParams& p) {
   FoilForce f;
@@ -35,7 +102,8 @@ FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double a
   if (V2 < 1e-14) return f;
   const double nx = -cz, nz = cx;  // chord rotated by +90 deg: (c, -s) -> (s, c)
   f.alpha = std::atan2(nx * Wx + nz * Wz, -(cx * Wx + cz * Wz));
-  const FoilCoefficients c = finite_span_coefficients(f.alpha, p);
+  const FoilCoefficients c =
+      p.table && !p.thin_airfoil ? (*p.table)(f.alpha) : finite_span_coefficients(f.alpha, p);
   const double qS = 0.5 * rho * V2 * area, Vm = std::sqrt(V2);
   f.cl = c.cl;
   f.speed = Vm;

@@ -14,9 +14,14 @@
 //    r = C_Dmax,3D / C_Dmax,2D and C_Dmax,3D = 1.11 + 0.018 AR (Viterna & Corrigan 1982), so the
 //    flat-plate normal force of a low aspect-ratio wing is ~1.15 rather than the 2-D ~2.
 //  * Induced drag cd_i = cl tan(alpha_i).
+#include <memory>
+#include <vector>
+
 #include "hydro/naca0012_polar.hpp"
 
 namespace wavecat {
+
+class FoilCoefficientTable;
 
 struct FoilModelParams {
   double aspect_ratio = 2.29;    ///< span / chord of one foil
@@ -25,6 +30,9 @@ struct FoilModelParams {
   double drag_factor = 1.0;      ///< k_D, multiplier on section drag (calibration)
   /// Test model: 2-D thin-airfoil theory, cl = 2 pi alpha, cd = cm = 0, no finite-span effects.
   bool thin_airfoil = false;
+  /// When set (the simulator sets it, see foil_coefficient_table), circulatory_force reads the
+  /// coefficients from this table instead of solving the lifting line at every call.
+  std::shared_ptr<const FoilCoefficientTable> table;
 };
 
 struct FoilCoefficients {
@@ -33,6 +41,27 @@ struct FoilCoefficients {
 };
 
 FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p);
+
+/// finite_span_coefficients() tabulated once over alpha in [-pi, pi] at 0.1 deg spacing and read
+/// by monotone cubic Hermite (PCHIP) interpolation. The exact function costs six section
+/// evaluations (a sin/cos pair and a cubic each) per call and was ~20 % of a right-hand side;
+/// the table agrees with it to ~1e-5 where it is smooth and, at the stall break where the
+/// lifting-line solution drops by 0.6 in cl within 0.3 deg, stays between its neighbouring
+/// values (tested). Both are far inside the polar's own uncertainty.
+class FoilCoefficientTable {
+ public:
+  explicit FoilCoefficientTable(const FoilModelParams& p);
+  FoilCoefficients operator()(double alpha) const;  ///< alpha in rad, any value (wrapped)
+  static constexpr int kIntervals = 3600;
+
+ private:
+  struct Node { double v[4], d[4]; };  // cl, cd, cm, alpha_e and their alpha-derivatives
+  std::vector<Node> nodes_;
+};
+
+/// The table for these parameters, built on first use and shared (thread-safe cache of at most
+/// 256 tables; a model keeps its table alive through FoilModelParams::table).
+std::shared_ptr<const FoilCoefficientTable> foil_coefficient_table(const FoilModelParams& p);
 
 /// Quasi-steady circulatory force on a foil in the vertical plane.
 struct FoilForce {

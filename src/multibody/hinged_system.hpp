@@ -8,7 +8,7 @@
 // and, after each integration step, the Newton projection of positions C(q + dq) = 0 with
 // C_q dq = -C(q) (eqs. (6)-(9)) and of velocities onto C_q q' = 0. Mass matrix blocks are 3x3 per
 // body (rigid plus added mass, configuration-dependent); the solve eliminates q'' body by body,
-// so it costs three 3x3 inversions and one (2 NH)x(2 NH) Cholesky.
+// so it costs three closed-form 3x3 inversions and one (2 NH)x(2 NH) Cholesky.
 //
 // Hinge h joins point r_a (body frame of body a) to point r_b (body frame of body b):
 //     C_h(q) = p_a(q_a) - p_b(q_b) = 0   (2 equations).
@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <cmath>
 
 #include "multibody/planar.hpp"
 
@@ -74,21 +75,45 @@ class HingedSystem {
     MatCQ Cq;
     VecC gamma;
     jacobian(q, qd, Cq, &gamma);
-    // Minv * [f, Cq^T] body by body.
+    // Minv * [f, Cq^T] body by body, with the closed-form inverse of each symmetric 3x3 block
+    // (cofactors; a factorisation with a matrix right-hand side went through Eigen's general
+    // triangular-solve path and cost more than the forces).
     VecQ Minv_f;
     Eigen::Matrix<double, NQ, NC> Minv_CqT;
     for (int b = 0; b < NB; ++b) {
-      Eigen::LDLT<Mat3> ldlt(M_blocks[b]);
-      if (ldlt.info() != Eigen::Success) return false;
-      Minv_f.template segment<3>(3 * b) = ldlt.solve(f.template segment<3>(3 * b));
-      Minv_CqT.template block<3, NC>(3 * b, 0) =
-          ldlt.solve(Cq.template block<NC, 3>(0, 3 * b).transpose());
+      Mat3 Mi;
+      if (!inverse_spd3(M_blocks[b], Mi)) return false;
+      Minv_f.template segment<3>(3 * b).noalias() = Mi * f.template segment<3>(3 * b);
+      Minv_CqT.template block<3, NC>(3 * b, 0).noalias() =
+          Mi * Cq.template block<NC, 3>(0, 3 * b).transpose();
     }
-    const Eigen::Matrix<double, NC, NC> S = Cq * Minv_CqT;
+    Eigen::Matrix<double, NC, NC> S;
+    S.noalias() = Cq.lazyProduct(Minv_CqT);
     Eigen::LLT<Eigen::Matrix<double, NC, NC>> llt(S);
     if (llt.info() != Eigen::Success) return false;
-    lambda = llt.solve(Cq * Minv_f - gamma);
-    qdd = Minv_f - Minv_CqT * lambda;
+    VecC rhs = gamma;
+    rhs.noalias() = Cq.lazyProduct(Minv_f) - gamma;
+    lambda = llt.solve(rhs);
+    qdd = Minv_f;
+    qdd.noalias() -= Minv_CqT.lazyProduct(lambda);
+    return true;
+  }
+
+  /// Inverse of a symmetric positive definite 3x3 matrix by cofactors; false if it is not
+  /// positive definite (leading minors) or is ill-conditioned to round-off.
+  static bool inverse_spd3(const Mat3& A, Mat3& inv) {
+    const double a = A(0, 0), b = A(0, 1), c = A(0, 2), d = A(1, 1), e = A(1, 2), g = A(2, 2);
+    const double c00 = d * g - e * e, c01 = c * e - b * g, c02 = b * e - c * d;
+    const double det = a * c00 + b * c01 + c * c02;
+    const double scale = std::abs(a) * std::abs(d) * std::abs(g);
+    if (!(a > 0.0) || !(a * d - b * b > 0.0) || !(det > 1e-14 * scale)) return false;
+    const double r = 1.0 / det;
+    inv(0, 0) = c00 * r;
+    inv(0, 1) = inv(1, 0) = c01 * r;
+    inv(0, 2) = inv(2, 0) = c02 * r;
+    inv(1, 1) = (a * g - c * c) * r;
+    inv(1, 2) = inv(2, 1) = (b * c - a * e) * r;
+    inv(2, 2) = (a * d - b * b) * r;
     return true;
   }
 

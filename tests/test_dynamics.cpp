@@ -303,3 +303,26 @@ TEST(ForecastStillWater, NoWavesMeansNoThrust) {
   EXPECT_LT(std::abs(r.summary.thrust_mean[1]), 1e-6);
   EXPECT_LT(std::abs(r.summary.velocity_mean), 1e-6);
 }
+
+// Steep short waves (H = 0.4 m, lambda = 5 m, H/lambda = 0.08, well below breaking at 1/7) drive
+// the foils onto their stops every period. At the default 0.05 s step (and the forecast's
+// 0.125 s start-up step) RK4 used to throw the foil through its 2000 N m/rad stop ("diverged");
+// the simulator now sub-steps contact at <= 0.025 s. Reference: the same case run from rest at
+// a quarter of the default step (0.0125 s), where the contact is resolved without sub-stepping.
+// 5 %: the speed in this case wanders by ~2 % between windows (0.1627 / 0.1665 m/s at 0.025 /
+// 0.02 s, measured), while a mishandled contact changes it by tens of per cent or diverges.
+TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
+  CaseSpec cs = default_case(0.4, 5.0);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  const Summary def = forecast(cs).summary;
+  EXPECT_GT(def.stop_substepped_steps, 0);
+  cs.run.dt = 0.0125;
+  cs.warm_start = false;
+  const Summary fine = forecast(cs).summary;
+  std::cout << "[measured] 0.4 m / 5 m: V_C " << def.velocity_mean << " m/s (default step, "
+            << def.stop_substepped_steps << " sub-stepped steps), " << fine.velocity_mean
+            << " m/s (0.0125 s)\n";
+  EXPECT_TRUE(def.steady);
+  EXPECT_GT(fine.velocity_mean, 0.05);
+  EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.05);
+}

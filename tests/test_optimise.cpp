@@ -369,14 +369,15 @@ TEST(Optimise, InfeasibleStartDoesNotAbort) {
   EXPECT_GT(r.best_x[0], limit);
 }
 
-// Stops at 5 deg with a stiff stop: beyond a few 1000 N m/rad the stop is too stiff for the
-// explicit 0.05 s step and the run diverges within seconds. Searching foil1.stop_stiffness on
-// [100, 100000] from 2000 N m/rad, COBYLA's first step lands among diverging designs: they are
-// scored, noted on stderr and in the JSON, have an empty objective in the history, and the
-// search goes on to a design that sails; the CLI exits 0.
+// Stops at 5 deg and a spring whose neutral angle (20 deg) lies beyond them: above ~1000 N m/rad
+// the spring holds the foil on its stop for good, which the simulator reports as diverged ("resting
+// on its stop"); softer springs let the flow move it and the boat sails. Searching foil1.stiffness
+// on [5, 5000] from 100 N m/rad, COBYLA's first step lands among jammed designs: they are scored,
+// noted on stderr and in the JSON, have an empty objective in the history, and the search goes on
+// to a design that sails; the CLI exits 0.
 TEST(OptimiseCli, DivergingDesignsDoNotAbort) {
   const fs::path d = scratch();
-  const CliRun r = run_wavecat("optimise --vary foil1.stop_stiffness=100:100000 --set foil1.stop_angle=5 "
+  const CliRun r = run_wavecat("optimise --vary foil1.stiffness=5:5000 --set foil1.stop_angle=5 --set foil1.neutral_angle=20 "
                                "--wave-height 0.25 --wavelength 8 --duration 40 --max-evals 20 --json --history h.csv",
                                d);
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -399,18 +400,20 @@ TEST(OptimiseCli, DivergingDesignsDoNotAbort) {
     }
   }
   EXPECT_EQ(failed_rows, j["failed_evaluations"].get<int>());
-  std::printf("[ measured ] %d evaluations, %d diverged, best %.5f m/s at foil1.stop_stiffness = %.1f N m/rad (%s)\n",
+  std::printf("[ measured ] %d evaluations, %d diverged, best %.5f m/s at foil1.stiffness = %.1f N m/rad (%s)\n",
               j["evaluations"].get<int>(), j["failed_evaluations"].get<int>(), j["objective"].get<double>(),
-              j["best"]["foil1.stop_stiffness"].get<double>(), j["stop_reason"].get<std::string>().c_str());
+              j["best"]["foil1.stiffness"].get<double>(), j["stop_reason"].get<std::string>().c_str());
   fs::remove_all(d);
 }
 
 // A diverging simulation scores far below every sailing design, higher the longer it survived.
 TEST(Optimise, DivergedDesignScoresBelowSailingOnes) {
-  OptimiseSpec spec = one_variable_spec("foil1.stop_stiffness", 100, 100000, 40);
+  // A hinge spring that holds the foil on its stop for good (see DivergingDesignsDoNotAbort).
+  OptimiseSpec spec = one_variable_spec("foil1.stiffness", 5, 5000, 40);
   spec.base.vessel.foil[0].stop_angle = 5.0 * M_PI / 180.0;
+  spec.base.vessel.foil[0].neutral_angle = 20.0 * M_PI / 180.0;
   Vessel v = spec.base.vessel;
-  v.foil[0].stop_stiffness = 100000;
+  v.foil[0].stiffness = 5000;
   const DesignScore s = evaluate_design(spec, v, spec.base.coef);
   ASSERT_EQ(s.status, EvalStatus::Failed) << "precondition: this design must diverge";
   EXPECT_NE(s.note.find("diverged"), std::string::npos) << s.note;

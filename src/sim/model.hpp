@@ -52,7 +52,8 @@ struct FoilBody {
   Vec2 hinge_on_hull = Vec2::Zero();   ///< hinge point in the hull body frame, m
   FoilModelParams polar;
   double stiffness = 0, neutral = 0, damping = 0, stop_angle = 0, stop_stiffness = 0;
-  double stop_damping = 0;        /// stop damping (half-critical with the pitch inertia about the hinge), N m s/rad
+  double stop_damping = 0;        ///< stop damping (half-critical with the pitch inertia about the hinge), N m s/rad
+  double stop_omega = 0;          ///< natural frequency of the foil on its stop, sqrt(k_stop / I_hinge), rad/s
 };
 
 struct Model {

@@ -16,6 +16,16 @@ State rest_state(const Model& m) {
 namespace {
 
 constexpr int kSteadyBlockPeriods = 4;
+/// Longest substep while a foil is in (or within kStopMargin of) its stop, s: the shorter of
+/// 0.025 s and kStopOmegaStep / (the stop's natural frequency), at most kMaxStopSubsteps per
+/// step. At 0.05 s steps steep short waves (H/lambda = 0.08 at lambda = 5 m) threw the default
+/// foil (2000 N m/rad stop, ~10 rad/s) through its stop; 0.025 s resolves the contact
+/// (measured: 0.1627 vs 0.1665 m/s at 0.025 / 0.02 s), and omega h <= 1 keeps RK4 (stable to
+/// omega h = 2.8) accurate on stiffer stops.
+constexpr double kStopSubstep = 0.025;
+constexpr double kStopOmegaStep = 1.0;
+constexpr int kMaxStopSubsteps = 64;
+constexpr double kStopMargin = 0.05;  ///< rad (2.9 deg)
 
 struct Sample {
   double t, u, T1, T2, R;
@@ -111,23 +121,66 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   const long max_steps = static_cast<long>(std::ceil(opt.duration / dt - 1e-9));
   const double z0 = initial.q[1];
 
-  for (long step = 0; step < max_steps; ++step) {
-    // ---- RK4 (a1 already holds the derivative at s)
-    const double h = dt;
-    w.s2 = s; w.s2.t = s.t + 0.5 * h;
-    w.s2.q += 0.5 * h * s.qd; w.s2.qd += 0.5 * h * w.a1; w.s2.aero += 0.5 * h * w.r1;
+  const double stop_substep =
+      std::min({kStopSubstep, kStopOmegaStep / std::max(m.foils[0].stop_omega, 1e-9),
+                kStopOmegaStep / std::max(m.foils[1].stop_omega, 1e-9)});
+  // One RK4 step of length h from s (w.a1, w.r1 hold the derivative at s).
+  auto rk4 = [&](State& st, double h) {
+    w.s2 = st; w.s2.t = st.t + 0.5 * h;
+    w.s2.q += 0.5 * h * st.qd; w.s2.qd += 0.5 * h * w.a1; w.s2.aero += 0.5 * h * w.r1;
     rhs(w.s2, w.a2, w.r2, nullptr);
-    w.s3 = s; w.s3.t = s.t + 0.5 * h;
+    w.s3 = st; w.s3.t = st.t + 0.5 * h;
     w.s3.q += 0.5 * h * w.s2.qd; w.s3.qd += 0.5 * h * w.a2; w.s3.aero += 0.5 * h * w.r2;
     rhs(w.s3, w.a3, w.r3, nullptr);
-    w.s4 = s; w.s4.t = s.t + h;
+    w.s4 = st; w.s4.t = st.t + h;
     w.s4.q += h * w.s3.qd; w.s4.qd += h * w.a3; w.s4.aero += h * w.r3;
     rhs(w.s4, w.a4, w.r4, nullptr);
-    s.q += (h / 6.0) * (s.qd + 2.0 * w.s2.qd + 2.0 * w.s3.qd + w.s4.qd);
-    s.qd += (h / 6.0) * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
-    s.aero += (h / 6.0) * (w.r1 + 2.0 * w.r2 + 2.0 * w.r3 + w.r4);
-    s.t = initial.t + (step + 1) * dt;  // no accumulated round-off in time
-    const double res = m.system.project(s.q, s.qd, inv_mass);
+    st.q += (h / 6.0) * (st.qd + 2.0 * w.s2.qd + 2.0 * w.s3.qd + w.s4.qd);
+    st.qd += (h / 6.0) * (w.a1 + 2.0 * w.a2 + 2.0 * w.a3 + w.a4);
+    st.aero += (h / 6.0) * (w.r1 + 2.0 * w.r2 + 2.0 * w.r3 + w.r4);
+  };
+  // Is a hinge angle within `margin` of its stop (or beyond it)?
+  auto near_a_stop = [&](const State& st, double margin) {
+    for (int i = 0; i < 2; ++i) {
+      const double phi = st.q[3 * (i + 1) + 2] - st.q[2];
+      if (std::abs(phi) > m.foils[i].stop_angle - margin) return true;
+    }
+    return false;
+  };
+
+  for (long step = 0; step < max_steps; ++step) {
+    // ---- RK4 (a1 already holds the derivative at s). Near a hinge stop the step is split into
+    // substeps of at most kStopSubstep: the stop's contact stiffness (~10 rad/s against the
+    // foil's pitch inertia about the hinge, more when it slams) needs them, the free flight does
+    // not. A step that starts clear of the stops but ends in contact is redone in substeps, so
+    // the result does not depend on how the contact fell between steps more than the step allows.
+    const State s_start = s;
+    const Vec9 a_start = w.a1;
+    const Vec4 r_start = w.r1;
+    double res = 0.0;
+    auto advance = [&](int nsub) {
+      const double h = dt / nsub;
+      for (int k = 0; k < nsub; ++k) {
+        if (k > 0) rhs(s, w.a1, w.r1, nullptr);
+        rk4(s, h);
+        s.t = (k + 1 == nsub) ? initial.t + (step + 1) * dt  // no accumulated round-off in time
+                              : s_start.t + (k + 1) * h;
+        res = std::max(res, m.system.project(s.q, s.qd, inv_mass));
+      }
+    };
+    const int nsub_stop = std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9)));
+    const bool near_stop = near_a_stop(s, kStopMargin);
+    advance(near_stop ? nsub_stop : 1);
+    if (!near_stop && nsub_stop > 1 && s.q.allFinite() && near_a_stop(s, 0.0)) {
+      s = s_start;
+      w.a1 = a_start;
+      w.r1 = r_start;
+      res = 0.0;
+      advance(nsub_stop);
+      ++sum.stop_substepped_steps;
+    } else if (near_stop && nsub_stop > 1) {
+      ++sum.stop_substepped_steps;
+    }
     sum.constraint_residual_max = std::max(sum.constraint_residual_max, res);
     ++sum.steps;
 

@@ -55,6 +55,7 @@ struct Summary {
   double simulated_time = 0;         ///< s
   long steps = 0;
   long rhs_evaluations = 0;
+  long stop_substepped_steps = 0;    ///< steps split into substeps at a hinge stop
   int periods_averaged = 0;
 };
 

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <complex>
+#include <array>
+#include <algorithm>
+#include <iostream>
 
 #include "hydro/foil.hpp"
 
@@ -80,4 +83,81 @@ TEST(UnsteadyFoilLift, IntegratedStatesReproduceTheLiftDeficiency) {
 // Steady flow: the lagged lift equals the quasi-steady lift (the Wagner function tends to 1).
 TEST(UnsteadyFoilLift, SteadyFlowRecoversQuasiSteadyLift) {
   EXPECT_NEAR(std::abs(jones_response(0.0)), 1.0, 1e-12);
+}
+
+// ---- dynamic stall (SeparationLag) ------------------------------------------------------------
+
+namespace {
+
+// Lift coefficient history of a foil pitching alpha(t) = mean + amp sin(omega t) at reduced
+// frequency k = omega c / (2U), with the separation point integrated by RK4 as in the simulator.
+// Returns {max dynamic cl, max static cl, max |dynamic - static|} over the last cycle.
+std::array<double, 3> pitching_cycle(double k, double mean_deg, double amp_deg) {
+  const wavecat::FoilModelParams p;
+  const wavecat::FoilCoefficientTable table(p);
+  const double U = 1.0, c = 0.48, omega = 2.0 * U * k / c, T_f = 3.0;
+  const double d = M_PI / 180.0;
+  auto alpha = [&](double t) { return (mean_deg + amp_deg * std::sin(omega * t)) * d; };
+  auto fs = [&](double t) { return table(alpha(t)).separation; };
+  auto rate = [&](double t, double f) { return wavecat::SeparationLag::rate(f, fs(t), U, c, T_f); };
+  const double tau = T_f * c / (2.0 * U);
+  const int per_cycle = static_cast<int>(std::max(2000.0, std::ceil(2.0 * M_PI / omega / (tau / 20.0))));
+  const double dt = 2.0 * M_PI / omega / per_cycle;
+  double f = fs(0.0), t = 0.0;
+  std::array<double, 3> r{-1e9, -1e9, 0.0};
+  for (long n = 0; n < 3L * per_cycle; ++n) {
+    const double k1 = rate(t, f), k2 = rate(t + 0.5 * dt, f + 0.5 * dt * k1),
+                 k3 = rate(t + 0.5 * dt, f + 0.5 * dt * k2), k4 = rate(t + dt, f + dt * k3);
+    f += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t += dt;
+    if (!std::isfinite(f)) return {NAN, NAN, NAN};
+    if (n >= 2L * per_cycle) {
+      const wavecat::FoilCoefficients s = table(alpha(t));
+      const double cl_att = table.attached_slope() * alpha(t);
+      const double cl = s.cl + wavecat::SeparationLag::lift_increment(cl_att, f, s.separation, alpha(t));
+      r[0] = std::max(r[0], cl);
+      r[1] = std::max(r[1], s.cl);
+      r[2] = std::max(r[2], std::abs(cl - s.cl));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+// Kirchhoff's relation inverted on the table's own attached slope must give back the static
+// polar: attached (f_s = 1) at small angles, separating past the stall break (~18.6 deg for the
+// default foil), and cl_att K(f_s) = cl_static where 0 < f_s < 1 (to the table's resolution).
+TEST(DynamicStall, StaticSeparationPointReproducesTheStaticPolar) {
+  const wavecat::FoilModelParams p;
+  const wavecat::FoilCoefficientTable table(p);
+  const double d = M_PI / 180.0;
+  EXPECT_NEAR(table(2.0 * d).separation, 1.0, 0.02);
+  EXPECT_LT(table(25.0 * d).separation, 0.5);
+  for (double deg : {16.0, 20.0, 24.0, -20.0}) {
+    const wavecat::FoilCoefficients s = table(deg * d);
+    if (s.separation <= 0.0 || s.separation >= 1.0) continue;
+    const double cl_att = table.attached_slope() * deg * d;
+    EXPECT_NEAR(cl_att * wavecat::SeparationLag::kirchhoff(s.separation), s.cl, 2e-3) << deg;
+  }
+}
+
+// Physical facts of trailing-edge dynamic stall (McAlister, Carr & McCroskey 1978, NASA TP-1100:
+// a NACA 0012 pitching through stall keeps lifting past the static maximum, and at very low
+// reduced frequency the static polar is recovered). Model: SeparationLag, T_f = 3 semi-chords,
+// pitching 12 +- 10 deg. At k = 0.1 the lift peak must exceed the static one (by 5 % here: the
+// model has only the separation lag, not the leading-edge vortex or the pressure lag T_p that
+// give the measured 30-50 %), and stay below the attached-flow lift. At k = 1e-4 the loop
+// collapses onto the static polar within 0.02 in cl (the stall break drops cl by 0.6 within
+// 0.3 deg, so even a 0.003 deg lag shows there).
+TEST(DynamicStall, PitchingThroughStallOvershootsStaticLiftAndCollapsesWhenSlow) {
+  const auto fast = pitching_cycle(0.1, 12.0, 10.0);
+  const auto slow = pitching_cycle(1e-4, 12.0, 10.0);
+  std::cout << "[measured] k = 0.1: cl max dynamic " << fast[0] << ", static " << fast[1]
+            << "; k = 1e-4: max |dynamic - static| " << slow[2] << "\n";
+  ASSERT_TRUE(std::isfinite(fast[0]) && std::isfinite(slow[2]));
+  EXPECT_GT(fast[0], 1.03 * fast[1]);
+  const wavecat::FoilCoefficientTable table{wavecat::FoilModelParams{}};
+  EXPECT_LT(fast[0], table.attached_slope() * 22.0 * M_PI / 180.0);
+  EXPECT_LT(slow[2], 0.02);
 }

@@ -62,6 +62,7 @@ const std::vector<Variant>& model_variants() {
   static const std::vector<Variant> v = {
       {"shipped (quasi-steady lift)", [](Coefficients&) {}},
       {"unsteady lift (Wagner/Jones)", [](Coefficients& c) { c.foil_unsteady = 1.0; }},
+      {"dynamic stall (separation lag)", [](Coefficients& c) { c.foil_dynamic_stall = 1.0; }},
       {"no empirical added resistance", [](Coefficients& c) { c.added_resistance_empirical = 0.0; }},
       {"no Gerritsma-Beukelman added resistance", [](Coefficients& c) { c.added_resistance_motion = 0.0; }},
       {"no Michell wave making", [](Coefficients& c) { c.wave_making = 0.0; }},

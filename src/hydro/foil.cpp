@@ -37,19 +37,29 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
   FoilModelParams p = p_in;
   p.table = nullptr;
   const double h = 2.0 * M_PI / kIntervals;
+  constexpr double a_small = 0.25 * M_PI / 180.0;
+  slope_ = finite_span_coefficients(a_small, p).cl / a_small;
   nodes_.resize(kIntervals + 1);
   for (int i = 0; i <= kIntervals; ++i) {
     // The end nodes sit just inside -pi and +pi so the wrap does not mix the two sides.
     const double a = std::clamp(-M_PI + i * h, -M_PI + 1e-9, M_PI - 1e-9);
     const FoilCoefficients c = finite_span_coefficients(a, p);
-    const double v[4] = {c.cl, c.cd, c.cm, c.alpha_effective};
-    for (int k = 0; k < 4; ++k) nodes_[i].v[k] = v[k];
+    // Static separation point by inverting Kirchhoff's relation on the attached-flow lift
+    // slope_ * alpha (SeparationLag); attached at alpha = 0, separated beyond 45 deg.
+    double fs = 1.0;
+    if (std::abs(a) > 1e-6) {
+      const double r = c.cl / (slope_ * a);
+      const double sq = 2.0 * std::sqrt(std::clamp(r, 0.25, 1.0)) - 1.0;
+      fs = std::abs(a) < 0.25 * M_PI ? sq * sq : 0.0;
+    }
+    const double v[5] = {c.cl, c.cd, c.cm, c.alpha_effective, fs};
+    for (int k = 0; k < 5; ++k) nodes_[i].v[k] = v[k];
   }
   // Fritsch-Carlson (PCHIP) slopes: harmonic mean of the neighbouring secants, zero at a local
   // extremum, so the interpolant never overshoots the node values (the stall break stays a
   // monotone drop instead of ringing).
   for (int i = 0; i <= kIntervals; ++i) {
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 5; ++k) {
       const double dl = i > 0 ? (nodes_[i].v[k] - nodes_[i - 1].v[k]) / h : 0.0;
       const double dr = i < kIntervals ? (nodes_[i + 1].v[k] - nodes_[i].v[k]) / h : 0.0;
       double d = 0.0;
@@ -71,13 +81,14 @@ FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
                h11 = (t3 - t2) * h;
   const Node& a = nodes_[i];
   const Node& b = nodes_[i + 1];
-  double r[4];
-  for (int k = 0; k < 4; ++k) r[k] = h00 * a.v[k] + h10 * a.d[k] + h01 * b.v[k] + h11 * b.d[k];
+  double r[5];
+  for (int k = 0; k < 5; ++k) r[k] = h00 * a.v[k] + h10 * a.d[k] + h01 * b.v[k] + h11 * b.d[k];
   FoilCoefficients c;
   c.cl = r[0];
   c.cd = r[1];
   c.cm = r[2];
   c.alpha_effective = r[3];
+  c.separation = r[4];
   return c;
 }
 
@@ -107,6 +118,8 @@ FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double a
   const double qS = 0.5 * rho * V2 * area, Vm = std::sqrt(V2);
   f.cl = c.cl;
   f.speed = Vm;
+  f.separation = c.separation;
+  if (p.table) f.cl_attached = p.table->attached_slope() * f.alpha;
   f.lx = qS * Wz / Vm;
   f.lz = -qS * Wx / Vm;
   // Drag along W, lift along W rotated by -90 deg: (Wz, -Wx) / |W|.

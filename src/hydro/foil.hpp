@@ -14,6 +14,8 @@
 //    r = C_Dmax,3D / C_Dmax,2D and C_Dmax,3D = 1.11 + 0.018 AR (Viterna & Corrigan 1982), so the
 //    flat-plate normal force of a low aspect-ratio wing is ~1.15 rather than the 2-D ~2.
 //  * Induced drag cd_i = cl tan(alpha_i).
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -38,6 +40,9 @@ struct FoilModelParams {
 struct FoilCoefficients {
   double cl = 0, cd = 0, cm = 0;  ///< cm about c/4, positive nose-up
   double alpha_effective = 0;     ///< rad
+  /// Static trailing-edge separation point f_s (1 = attached, 0 = fully separated) by Kirchhoff's
+  /// relation, from the table only (1 from finite_span_coefficients). See SeparationLag.
+  double separation = 1.0;
 };
 
 FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p);
@@ -52,10 +57,13 @@ class FoilCoefficientTable {
  public:
   explicit FoilCoefficientTable(const FoilModelParams& p);
   FoilCoefficients operator()(double alpha) const;  ///< alpha in rad, any value (wrapped)
+  /// Small-angle (attached-flow) lift slope of the finite foil, 1/rad.
+  double attached_slope() const { return slope_; }
   static constexpr int kIntervals = 3600;
 
  private:
-  struct Node { double v[4], d[4]; };  // cl, cd, cm, alpha_e and their alpha-derivatives
+  struct Node { double v[5], d[5]; };  // cl, cd, cm, alpha_e, f_s and their alpha-derivatives
+  double slope_ = 0.0;
   std::vector<Node> nodes_;
 };
 
@@ -66,6 +74,8 @@ std::shared_ptr<const FoilCoefficientTable> foil_coefficient_table(const FoilMod
 /// Quasi-steady circulatory force on a foil in the vertical plane.
 struct FoilForce {
   double fx = 0, fz = 0;  ///< earth-frame force, N (lift perpendicular to the inflow, drag along it)
+  double cl_attached = 0; ///< attached-flow lift coefficient slope * alpha (table only), -
+  double separation = 1;  ///< static separation point f_s at alpha (table only), -
   double lx = 0, lz = 0;  ///< lift force per unit lift coefficient (q S e_L), N
   double cl = 0;          ///< quasi-steady lift coefficient used in (fx, fz), -
   double speed = 0;       ///< |W|, m/s
@@ -79,6 +89,41 @@ struct FoilForce {
 /// with n the foil normal (chord rotated +90 deg toward +z for a level foil).
 FoilForce circulatory_force(double Wx, double Wz, double chord_x, double chord_z, double area,
                             double chord, double rho, const FoilModelParams& p);
+
+/// Dynamic stall by a lagged separation point (the trailing-edge separation part of the
+/// Leishman-Beddoes model, in the first-order form of Goman & Khrabrov 1994). Kirchhoff's flat
+/// plate relation cl = cl_att ((1 + sqrt f) / 2)^2 maps the static polar to a static separation
+/// point f_s(alpha); the actual f lags behind it,
+///     df/dt = (f_s(alpha) - f) / tau,   tau = T_f c / (2 U),
+/// and the lift changes by  dcl = cl_att [K(f) - K(f_s)],  K(f) = ((1 + sqrt f) / 2)^2.
+/// In steady flow f = f_s and the static polar is recovered exactly; a foil pitching up through
+/// stall keeps attached lift for a while (stall delay, lift overshoot), and reattaches late on
+/// the way down (hysteresis). Applied for |alpha| <= 30 deg and faded out by 40 deg: beyond that
+/// the flow is a bluff-body wake that Kirchhoff's relation does not describe. Vortex shedding
+/// and its lift/moment peak are not modelled.
+struct SeparationLag {
+  static double kirchhoff(double f) {
+    const double r = 0.5 * (1.0 + std::sqrt(std::clamp(f, 0.0, 1.0)));
+    return r * r;
+  }
+  /// Weight of the model at angle of attack alpha (rad, any sign): 1 to 30 deg, cosine fade to 0
+  /// at 40 deg.
+  static double weight(double alpha) {
+    constexpr double a0 = 30.0 * M_PI / 180.0, a1 = 40.0 * M_PI / 180.0;
+    const double a = std::abs(alpha);
+    if (a <= a0) return 1.0;
+    if (a >= a1) return 0.0;
+    return 0.5 * (1.0 + std::cos(M_PI * (a - a0) / (a1 - a0)));
+  }
+  /// Lift coefficient increment over the static polar for separation state f, -.
+  static double lift_increment(double cl_attached, double f, double f_static, double alpha) {
+    return weight(alpha) * cl_attached * (kirchhoff(f) - kirchhoff(f_static));
+  }
+  /// df/dt, 1/s; speed floored at 0.05 m/s so the lag stays finite at rest.
+  static double rate(double f, double f_static, double speed, double chord, double T_f) {
+    return (f_static - f) * 2.0 * std::max(speed, 0.05) / (T_f * chord);
+  }
+};
 
 /// Jones' (1938) two-term exponential approximation of Wagner's indicial lift function,
 /// phi(s) = 1 - A1 exp(-b1 s) - A2 exp(-b2 s), s = 2 U t / c (semi-chords travelled). As a state

@@ -53,7 +53,7 @@ inline Vec2 path_derivative(const FlowPoint& f, const Vec2& v) {
 }  // namespace
 
 bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* out,
-              Vec4* aero_rate) {
+              Vec6* aero_rate) {
   if (aero_rate) aero_rate->setZero();
   const double t = s.t;
   const double rho = m.env.rho, g = m.env.g;
@@ -228,6 +228,16 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
           (*aero_rate)[2 * i] = -WJ::b1 * w * x1 + F.cl;
           (*aero_rate)[2 * i + 1] = -WJ::b2 * w * x2 + F.cl;
         }
+      }
+      const double ds = cf.foil_dynamic_stall;
+      if (ds > 0.0) {
+        // Dynamic stall: lagged separation point (hydro/foil.hpp SeparationLag).
+        const double fsep = s.aero[4 + i];
+        Fc += ds * SeparationLag::lift_increment(F.cl_attached, fsep, F.separation, F.alpha) *
+              Vec2(F.lx, F.lz);
+        if (aero_rate)
+          (*aero_rate)[4 + i] =
+              SeparationLag::rate(fsep, F.separation, F.speed, fb.chord, cf.foil_stall_lag);
       }
       ff += generalized_force(Fc, Rf.dapply(Vec2(fb.x_quarter, 0.0)));
       ff[2] += F.moment;

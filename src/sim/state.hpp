@@ -7,6 +7,7 @@ namespace wavecat {
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 enum Body { kHull = 0, kFoil1 = 1, kFoil2 = 2 };
 
@@ -14,9 +15,11 @@ struct State {
   double t = 0;   ///< s
   Vec9 q = Vec9::Zero();   ///< (x m, z m, theta rad) x 3 bodies
   Vec9 qd = Vec9::Zero();  ///< time derivatives
-  /// Circulation lag states of the unsteady foil model (Jones' two-term approximation of the
-  /// Wagner function), two per foil pair: [foil1 x1, foil1 x2, foil2 x1, foil2 x2], CL s.
-  Vec4 aero = Vec4::Zero();
+  /// Foil flow states: the circulation lags of the unsteady lift model (Jones' two-term
+  /// approximation of the Wagner function), two per foil pair [foil1 x1, foil1 x2, foil2 x1,
+  /// foil2 x2] in CL s, then the separation points of the dynamic stall model [foil1 f, foil2 f]
+  /// (1 = attached; hydro/foil.hpp SeparationLag).
+  Vec6 aero = (Vec6() << 0, 0, 0, 0, 1, 1).finished();
 };
 
 /// Quantities reported at one instant (for the time history and the averages).

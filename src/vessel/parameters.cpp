@@ -67,6 +67,8 @@ std::vector<ParamInfo> build_table() {
   coef("added_resistance_empirical", 0.0, 50.0, "empirical added resistance sigma_aw = c (L/lambda)^m per demihull (0 = off)", [](Coefficients& c) -> double& { return c.added_resistance_empirical; });
   coef("added_resistance_exponent", 0.0, 8.0, "exponent m of the empirical added resistance (L/lambda)^m", [](Coefficients& c) -> double& { return c.added_resistance_exponent; });
   coef("foil_unsteady", 0.0, 1.0, "blend of quasi-steady (0) and Wagner/Jones lagged (1) foil lift", [](Coefficients& c) -> double& { return c.foil_unsteady; });
+  coef("foil_dynamic_stall", 0.0, 1.0, "blend of quasi-steady (0) and separation-lag dynamic (1) stall", [](Coefficients& c) -> double& { return c.foil_dynamic_stall; });
+  coef("foil_stall_lag", 1.0, 20.0, "separation-point time constant T_f of the dynamic stall model, semi-chords", [](Coefficients& c) -> double& { return c.foil_stall_lag; });
   coef("hull_added_mass", 0.2, 3.0, "multiplier on Lewis-form strip heave added mass", [](Coefficients& c) -> double& { return c.hull_added_mass; });
   coef("hull_radiation_damping", 0.0, 20.0, "multiplier on 2-D strip radiation damping", [](Coefficients& c) -> double& { return c.hull_radiation_damping; });
   coef("hull_viscous_heave", 0.0, 10.0, "quadratic heave drag coefficient on the waterline breadth", [](Coefficients& c) -> double& { return c.hull_viscous_heave; });

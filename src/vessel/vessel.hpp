@@ -62,6 +62,12 @@ struct Coefficients {
   double added_resistance_exponent = 2.0;   ///< m in (L / lambda)^m, -
   /// Blend between quasi-steady (0) and Wagner/Jones-lagged (1) circulatory lift, -
   double foil_unsteady = 0.0;
+  /// Blend between quasi-steady stall (0) and the separation-lag dynamic stall model (1) of
+  /// hydro/foil.hpp, -
+  double foil_dynamic_stall = 0.0;
+  /// T_f: time constant of the trailing-edge separation point in semi-chords travelled
+  /// (Leishman & Beddoes 1989 give 3 for a NACA 0012), -
+  double foil_stall_lag = 3.0;
   double hull_added_mass = 1.0;         ///< multiplier on Lewis-form heave added mass, -
   double hull_radiation_damping = 1.0;  ///< multiplier on 2-D strip radiation damping, -
   double hull_viscous_heave = 0.5;      ///< quadratic heave drag coefficient C_D on the waterline breadth, -

@@ -266,6 +266,22 @@ TEST(Calibration, BrokenConfigurationGivesFileLineColumn) {
   write_text(p, "[run\n");
   expect_error([&] { load_calibration_config(p); }, p + ":1:", "");
   expect_error([&] { load_calibration_config(p + ".missing"); }, p + ".missing: file not found", "");
+  write_text(p, "[model]\nfoil_dynamic_stall = 3.0\n");
+  expect_error([&] { load_calibration_config(p); }, p + ":2:22: ", "outside its range");
+  write_text(p, "[model]\nno_such = 1.0\n");
+  expect_error([&] { load_calibration_config(p); }, p + ":2:11: ", "not a model coefficient");
+  std::remove(p.c_str());
+}
+
+// [model] holds model-structure switches at fixed values during a fit.
+TEST(Calibration, ModelTableFixesCoefficientsInTheConfiguration) {
+  const std::string p = temp_path("cfg_model.toml");
+  write_text(p, "[model]\nfoil_dynamic_stall = 1.0\nfoil_stall_lag = 4\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
+  const CalibrationConfig cfg = load_calibration_config(p);
+  ASSERT_EQ(cfg.fixed.size(), 2u);
+  EXPECT_EQ(cfg.fixed[0].first, "coef.foil_dynamic_stall");
+  EXPECT_EQ(cfg.fixed[0].second, 1.0);
+  EXPECT_EQ(cfg.fixed[1].second, 4.0);
   std::remove(p.c_str());
 }
 

@@ -337,8 +337,23 @@ CalibrationConfig load_calibration_config(const std::string& path) {
         }
         cfg.parameters.push_back(fp);
       }
+    } else if (k == "model") {
+      const toml::table* t = node.as_table();
+      if (!t) cfg_error(path, node, "model must be a table of coefficient = value");
+      for (auto&& [mk, mv] : *t) {
+        const std::string name = "coef." + std::string(mk.str());
+        const ParamInfo* info = find_parameter(name);
+        if (!info || info->kind != ParamKind::Coefficient)
+          cfg_error(path, mv, "[model] " + std::string(mk.str()) + ": not a model coefficient (see `wavecat params`)");
+        const double val = need_number(path, mv, std::string(mk.str()));
+        if (!(val >= info->min && val <= info->max))
+          cfg_error(path, mv, "[model] " + std::string(mk.str()) + " = " + std::to_string(val) +
+                                  ": outside its range [" + std::to_string(info->min) + ", " +
+                                  std::to_string(info->max) + "]");
+        cfg.fixed.emplace_back(name, val);
+      }
     } else {
-      cfg_error(path, node, "unknown table '" + k + "' (run, solver, datasets, parameter)");
+      cfg_error(path, node, "unknown table '" + k + "' (run, solver, datasets, model, parameter)");
     }
   }
   if (cfg.parameters.empty()) throw std::runtime_error(path + ": no [[parameter]] to fit");
@@ -644,6 +659,7 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
   std::vector<double> x;
   Coefficients base = start;
   Vessel vv = v;
+  for (const auto& [name, val] : cfg.fixed) set_parameter(*find_parameter(name), val, vv, base);
   for (const auto& fp : cfg.parameters) {
     const ParamInfo* info = find_parameter(fp.name);
     if (!info || info->kind != ParamKind::Coefficient)

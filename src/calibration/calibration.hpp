@@ -88,6 +88,9 @@ struct CalibrationConfig {
   std::string path;                ///< file it was read from
   std::string file_hash;           ///< FNV-1a of its bytes
   std::vector<FitParameter> parameters;
+  /// [model]: coefficients held at these values during the fit (model-structure switches such as
+  /// coef.foil_dynamic_stall), applied on top of the start coefficients; (name, value) in order.
+  std::vector<std::pair<std::string, double>> fixed;
   std::map<std::string, DatasetSettings> datasets;  ///< keyed by dataset name
   EvalOptions eval;
   double fd_relative_step = 1e-3;  ///< central-difference step relative to max(|x|, scale)

@@ -147,7 +147,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     fb.polar = FoilModelParams{fp.span / fp.chord, c.foil_span_efficiency, c.foil_lift_slope,
                                c.foil_drag};
     fb.polar.table = foil_coefficient_table(fb.polar);
-    fb.stiffness = fp.stiffness;
+    fb.stiffness = c.hinge_stiffness * fp.stiffness;
     fb.neutral = fp.neutral_angle;
     fb.damping = fp.damping;
     fb.stop_angle = fp.stop_angle;

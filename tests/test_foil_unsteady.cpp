@@ -90,31 +90,40 @@ TEST(UnsteadyFoilLift, SteadyFlowRecoversQuasiSteadyLift) {
 namespace {
 
 // Lift coefficient history of a foil pitching alpha(t) = mean + amp sin(omega t) at reduced
-// frequency k = omega c / (2U), with the separation point integrated by RK4 as in the simulator.
-// Returns {max dynamic cl, max static cl, max |dynamic - static|} over the last cycle.
+// frequency k = omega c / (2U), with the lagged angle alpha_p and the separation point f
+// integrated by RK4 as in the simulator. Returns {max dynamic cl, max static cl,
+// max |dynamic - static|} over the last cycle.
 std::array<double, 3> pitching_cycle(double k, double mean_deg, double amp_deg) {
+  using wavecat::SeparationLag;
   const wavecat::FoilModelParams p;
   const wavecat::FoilCoefficientTable table(p);
   const double U = 1.0, c = 0.48, omega = 2.0 * U * k / c, T_f = 3.0;
   const double d = M_PI / 180.0;
   auto alpha = [&](double t) { return (mean_deg + amp_deg * std::sin(omega * t)) * d; };
-  auto fs = [&](double t) { return table(alpha(t)).separation; };
-  auto rate = [&](double t, double f) { return wavecat::SeparationLag::rate(f, fs(t), U, c, T_f); };
-  const double tau = T_f * c / (2.0 * U);
+  // y = (alpha_p, f)
+  auto rate = [&](double t, const std::array<double, 2>& y) {
+    return std::array<double, 2>{SeparationLag::angle_rate(y[0], alpha(t), U, c),
+                                 SeparationLag::rate(y[1], table(y[0]).separation, U, c, T_f)};
+  };
+  const double tau = SeparationLag::kTp * c / (2.0 * U);
   const int per_cycle = static_cast<int>(std::max(2000.0, std::ceil(2.0 * M_PI / omega / (tau / 20.0))));
   const double dt = 2.0 * M_PI / omega / per_cycle;
-  double f = fs(0.0), t = 0.0;
+  std::array<double, 2> y{alpha(0.0), table(alpha(0.0)).separation};
+  double t = 0.0;
   std::array<double, 3> r{-1e9, -1e9, 0.0};
+  auto axpy = [](const std::array<double, 2>& a, double h, const std::array<double, 2>& b) {
+    return std::array<double, 2>{a[0] + h * b[0], a[1] + h * b[1]};
+  };
   for (long n = 0; n < 3L * per_cycle; ++n) {
-    const double k1 = rate(t, f), k2 = rate(t + 0.5 * dt, f + 0.5 * dt * k1),
-                 k3 = rate(t + 0.5 * dt, f + 0.5 * dt * k2), k4 = rate(t + dt, f + dt * k3);
-    f += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    const auto k1 = rate(t, y), k2 = rate(t + 0.5 * dt, axpy(y, 0.5 * dt, k1)),
+               k3 = rate(t + 0.5 * dt, axpy(y, 0.5 * dt, k2)), k4 = rate(t + dt, axpy(y, dt, k3));
+    for (int j = 0; j < 2; ++j) y[j] += dt / 6.0 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
     t += dt;
-    if (!std::isfinite(f)) return {NAN, NAN, NAN};
+    if (!std::isfinite(y[1])) return {NAN, NAN, NAN};
     if (n >= 2L * per_cycle) {
       const wavecat::FoilCoefficients s = table(alpha(t));
       const double cl_att = table.attached_slope() * alpha(t);
-      const double cl = s.cl + wavecat::SeparationLag::lift_increment(cl_att, f, s.separation, alpha(t));
+      const double cl = s.cl + SeparationLag::lift_increment(cl_att, y[1], s.separation, alpha(t));
       r[0] = std::max(r[0], cl);
       r[1] = std::max(r[1], s.cl);
       r[2] = std::max(r[2], std::abs(cl - s.cl));
@@ -144,10 +153,10 @@ TEST(DynamicStall, StaticSeparationPointReproducesTheStaticPolar) {
 
 // Physical facts of trailing-edge dynamic stall (McAlister, Carr & McCroskey 1978, NASA TP-1100:
 // a NACA 0012 pitching through stall keeps lifting past the static maximum, and at very low
-// reduced frequency the static polar is recovered). Model: SeparationLag, T_f = 3 semi-chords,
-// pitching 12 +- 10 deg. At k = 0.1 the lift peak must exceed the static one (by 5 % here: the
-// model has only the separation lag, not the leading-edge vortex or the pressure lag T_p that
-// give the measured 30-50 %), and stay below the attached-flow lift. At k = 1e-4 the loop
+// reduced frequency the static polar is recovered). Model: SeparationLag, T_p = 1.7 and T_f = 3
+// semi-chords, pitching 12 +- 10 deg. At k = 0.1 the lift peak must exceed the static one by
+// more than 5 % (the model has no leading-edge vortex, which adds much of the measured 30-50 %),
+// and stay below the attached-flow lift. At k = 1e-4 the loop
 // collapses onto the static polar within 0.02 in cl (the stall break drops cl by 0.6 within
 // 0.3 deg, so even a 0.003 deg lag shows there).
 TEST(DynamicStall, PitchingThroughStallOvershootsStaticLiftAndCollapsesWhenSlow) {
@@ -156,7 +165,7 @@ TEST(DynamicStall, PitchingThroughStallOvershootsStaticLiftAndCollapsesWhenSlow)
   std::cout << "[measured] k = 0.1: cl max dynamic " << fast[0] << ", static " << fast[1]
             << "; k = 1e-4: max |dynamic - static| " << slow[2] << "\n";
   ASSERT_TRUE(std::isfinite(fast[0]) && std::isfinite(slow[2]));
-  EXPECT_GT(fast[0], 1.03 * fast[1]);
+  EXPECT_GT(fast[0], 1.05 * fast[1]);
   const wavecat::FoilCoefficientTable table{wavecat::FoilModelParams{}};
   EXPECT_LT(fast[0], table.attached_slope() * 22.0 * M_PI / 180.0);
   EXPECT_LT(slow[2], 0.02);

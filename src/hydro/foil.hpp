@@ -93,9 +93,12 @@ FoilForce circulatory_force(double Wx, double Wz, double chord_x, double chord_z
 /// Dynamic stall by a lagged separation point (the trailing-edge separation part of the
 /// Leishman-Beddoes model, in the first-order form of Goman & Khrabrov 1994). Kirchhoff's flat
 /// plate relation cl = cl_att ((1 + sqrt f) / 2)^2 maps the static polar to a static separation
-/// point f_s(alpha); the actual f lags behind it,
-///     df/dt = (f_s(alpha) - f) / tau,   tau = T_f c / (2 U),
-/// and the lift changes by  dcl = cl_att [K(f) - K(f_s)],  K(f) = ((1 + sqrt f) / 2)^2.
+/// point f_s(alpha). The pressure distribution, and with it the separation, responds to a lagged
+/// angle alpha_p (Leishman-Beddoes' leading-edge pressure lag, T_p = 1.7 semi-chords), and the
+/// separation point lags behind its static value at that angle:
+///     d alpha_p/dt = (alpha - alpha_p) / tau_p,   tau_p = T_p c / (2 U),
+///     df/dt = (f_s(alpha_p) - f) / tau,           tau = T_f c / (2 U),
+/// and the lift changes by  dcl = cl_att [K(f) - K(f_s(alpha))],  K(f) = ((1 + sqrt f) / 2)^2.
 /// In steady flow f = f_s and the static polar is recovered exactly; a foil pitching up through
 /// stall keeps attached lift for a while (stall delay, lift overshoot), and reattaches late on
 /// the way down (hysteresis). Applied for |alpha| <= 30 deg and faded out by 40 deg: beyond that
@@ -119,9 +122,15 @@ struct SeparationLag {
   static double lift_increment(double cl_attached, double f, double f_static, double alpha) {
     return weight(alpha) * cl_attached * (kirchhoff(f) - kirchhoff(f_static));
   }
+  static constexpr double kTp = 1.7;  ///< pressure lag T_p, semi-chords (NACA 0012)
   /// df/dt, 1/s; speed floored at 0.05 m/s so the lag stays finite at rest.
   static double rate(double f, double f_static, double speed, double chord, double T_f) {
     return (f_static - f) * 2.0 * std::max(speed, 0.05) / (T_f * chord);
+  }
+  /// d alpha_p / dt, rad/s; the difference is wrapped so reversed flow (alpha through +-180 deg)
+  /// is followed the short way.
+  static double angle_rate(double alpha_p, double alpha, double speed, double chord) {
+    return std::remainder(alpha - alpha_p, 2.0 * M_PI) * 2.0 * std::max(speed, 0.05) / (kTp * chord);
   }
 };
 

@@ -53,7 +53,7 @@ inline Vec2 path_derivative(const FlowPoint& f, const Vec2& v) {
 }  // namespace
 
 bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* out,
-              Vec6* aero_rate) {
+              Vec8* aero_rate) {
   if (aero_rate) aero_rate->setZero();
   const double t = s.t;
   const double rho = m.env.rho, g = m.env.g;
@@ -231,13 +231,16 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
       }
       const double ds = cf.foil_dynamic_stall;
       if (ds > 0.0) {
-        // Dynamic stall: lagged separation point (hydro/foil.hpp SeparationLag).
-        const double fsep = s.aero[4 + i];
+        // Dynamic stall: lagged angle of attack and separation point (hydro/foil.hpp
+        // SeparationLag); the static separation point is read at the lagged angle.
+        const double fsep = s.aero[4 + i], alpha_p = s.aero[6 + i];
+        const double fs_lag = fb.polar.table ? (*fb.polar.table)(alpha_p).separation : F.separation;
         Fc += ds * SeparationLag::lift_increment(F.cl_attached, fsep, F.separation, F.alpha) *
               Vec2(F.lx, F.lz);
-        if (aero_rate)
-          (*aero_rate)[4 + i] =
-              SeparationLag::rate(fsep, F.separation, F.speed, fb.chord, cf.foil_stall_lag);
+        if (aero_rate) {
+          (*aero_rate)[4 + i] = SeparationLag::rate(fsep, fs_lag, F.speed, fb.chord, cf.foil_stall_lag);
+          (*aero_rate)[6 + i] = SeparationLag::angle_rate(alpha_p, F.alpha, F.speed, fb.chord);
+        }
       }
       ff += generalized_force(Fc, Rf.dapply(Vec2(fb.x_quarter, 0.0)));
       ff[2] += F.moment;

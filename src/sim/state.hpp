@@ -7,7 +7,7 @@ namespace wavecat {
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Vec4 = Eigen::Matrix<double, 4, 1>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Vec8 = Eigen::Matrix<double, 8, 1>;
 
 enum Body { kHull = 0, kFoil1 = 1, kFoil2 = 2 };
 
@@ -17,9 +17,10 @@ struct State {
   Vec9 qd = Vec9::Zero();  ///< time derivatives
   /// Foil flow states: the circulation lags of the unsteady lift model (Jones' two-term
   /// approximation of the Wagner function), two per foil pair [foil1 x1, foil1 x2, foil2 x1,
-  /// foil2 x2] in CL s, then the separation points of the dynamic stall model [foil1 f, foil2 f]
-  /// (1 = attached; hydro/foil.hpp SeparationLag).
-  Vec6 aero = (Vec6() << 0, 0, 0, 0, 1, 1).finished();
+  /// foil2 x2] in CL s, then the dynamic stall model's separation points [foil1 f, foil2 f]
+  /// (1 = attached) and lagged angles of attack [foil1 alpha_p, foil2 alpha_p] (rad; hydro/foil.hpp
+  /// SeparationLag).
+  Vec8 aero = (Vec8() << 0, 0, 0, 0, 1, 1, 0, 0).finished();
 };
 
 /// Quantities reported at one instant (for the time history and the averages).

@@ -15,6 +15,9 @@ namespace {
 wavecat::CaseSpec grid_case(double H, double L) {
   wavecat::CaseSpec cs;
   wavecat::load_parameter_file(wavecat::default_vessel_path(), false, cs.vessel, cs.coef);
+  // The shipped calibration: what `forecast` uses by default, and the set with the most
+  // branch structure (two stable speeds in some cells).
+  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
   cs.wave.height = H;
   cs.wave.wavelength = L;
   return cs;
@@ -22,8 +25,9 @@ wavecat::CaseSpec grid_case(double H, double L) {
 
 }  // namespace
 
-// Tolerance: branches differ by tens of per cent; within a branch the speed keeps a slow wander
-// (up to ~2 % between averaging windows in the 0.15 m / 10 m cell, ~0.1 % elsewhere, measured),
+// Tolerance: branches differ by tens of per cent (0.46 / 0.64 m/s at 0.20 m / 8 m, 0.63 / 0.89
+// at 0.25 m / 6 m, measured); within a branch the speed keeps a slow wander (up to ~2 % between
+// averaging windows in the 0.15 m / 10 m and 0.25 m / 10 m cells, ~0.2 % elsewhere, measured),
 // so 2.5 % separates "same steady state" from "another branch" with margin on both sides.
 TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
   int close = 0;
@@ -40,8 +44,9 @@ TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
       if (rel < 0.005) ++close;
     }
   }
-  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance.
-  EXPECT_GE(close, 14);
+  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance (13 of
+  // 16 measured; the other three are the wandering cells).
+  EXPECT_GE(close, 13);
 }
 
 // The warm start is cheaper than the run from rest it replaces (fewer right-hand sides).

@@ -15,10 +15,13 @@ struct CaseSpec {
   WaveSpec wave;
   BuildOptions build;
   RunOptions run;
-  /// Forecasts (run.stop_when_steady) first run from rest with twice the time step and a loose
-  /// 2 % steady criterion, then continue from that state with the requested step and the full
-  /// criterion. Same trajectory family as a from-rest run (tested on the paper's 16 cells), at
-  /// about half the cost of the start-up. Off: one run from rest at run.dt.
+  /// Forecasts (run.stop_when_steady) first run from rest with 1.5 times the time step (at most
+  /// 0.075 s) and a loose 2 % steady criterion, then continue from that state with the requested
+  /// step and the full criterion. Same steady state as a from-rest run (tested on the paper's 16
+  /// cells with the shipped coefficients), ~20 % cheaper. 1.5x, not the 2.5x used before: the
+  /// calibrated model has two stable speeds in some cells (0.20 m / 8 m: 0.46 or 0.64 m/s;
+  /// 0.25 m / 6 m: 0.63 or 0.89 m/s), and a 0.125 s start-up took the other branch in both.
+  /// Off: one run from rest at run.dt.
   bool warm_start = true;
 };
 

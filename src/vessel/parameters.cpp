@@ -49,7 +49,7 @@ std::vector<ParamInfo> build_table() {
     add(p + "mass", "kg", 0.5, 500.0, which + ": mass of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].mass; });
     add(p + "displaced_volume", "m^3", 0.0, 1.0, which + ": water volume displaced by the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].displaced_volume; });
     add(p + "inertia", "kg m^2", 0.001, 100.0, which + ": pitch inertia of the pair about its own CG", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].inertia; });
-    add(p + "stiffness", "N m/rad", 0.0, 5000.0, which + ": hinge spring stiffness of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
+    add(p + "stiffness", "N m/rad", 0.0, 5000.0, which + ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness)", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
     add(p + "neutral_angle", "deg", -30.0, 30.0, which + ": spring neutral angle relative to the hull (+ = nose down)", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].neutral_angle; }, kDeg);
     add(p + "damping", "N m s/rad", 0.0, 1000.0, which + ": hinge viscous damping of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].damping; });
     add(p + "stop_angle", "deg", 5.0, 80.0, which + ": |hinge angle| at which the stops engage", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stop_angle; }, kDeg);

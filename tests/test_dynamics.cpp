@@ -291,6 +291,24 @@ TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHal
   EXPECT_LT(std::abs(s01.velocity_mean - s02.velocity_mean) / s01.velocity_mean, 0.005);
 }
 
+// The same budget with the shipped calibration (what `forecast` uses by default): the forecast's
+// V_C at 0.25 m / 8 m with dt and dt/2 (measured 0.7557 / 0.7559 m/s, 0.02 %).
+TEST(ForecastConvergence, ShippedCoefficientsSpeedChangesLessThanHalfPercentWhenTheStepIsHalved) {
+  auto v = [](double dt) {
+    CaseSpec cs = default_case(0.25, 8.0);
+    load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+    cs.run.dt = dt;
+    const Summary s = forecast(cs).summary;
+    EXPECT_TRUE(s.steady) << dt;
+    return s.velocity_mean;
+  };
+  const double d = RunOptions{}.dt;
+  const double v1 = v(d), v2 = v(0.5 * d);
+  std::cout << "[measured] shipped coefficients, V_C: dt " << d << " -> " << v1 << ", dt/2 -> " << v2 << " m/s\n";
+  EXPECT_GT(v2, 0.3);
+  EXPECT_LT(std::abs(v1 - v2) / v2, 0.005);
+}
+
 // Reference: without waves there is nothing to flap the foils (rest state is an exact
 // equilibrium), so the period-mean foil thrust must vanish; 1e-6 N is ~1e-7 of the ~47 N thrust
 // in 0.25 m waves.

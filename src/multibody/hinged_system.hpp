@@ -51,12 +51,15 @@ class HingedSystem {
     return C;
   }
 
-  /// Jacobian C_q and gamma at (q, q').
-  void jacobian(const VecQ& q, const VecQ& qd, MatCQ& Cq, VecC* gamma) const {
+  /// Jacobian C_q and gamma at (q, q'). `R` (optional): the bodies' rotations at q, when the
+  /// caller has them already (saves a sin/cos pair per body).
+  void jacobian(const VecQ& q, const VecQ& qd, MatCQ& Cq, VecC* gamma,
+                const std::array<Rot2, NB>* R = nullptr) const {
     Cq.setZero();
     for (int h = 0; h < NH; ++h) {
       const Hinge& H = hinges[h];
-      const Rot2 Ra(q[3 * H.body_a + 2]), Rb(q[3 * H.body_b + 2]);
+      const Rot2 Ra = R ? (*R)[H.body_a] : Rot2(q[3 * H.body_a + 2]);
+      const Rot2 Rb = R ? (*R)[H.body_b] : Rot2(q[3 * H.body_b + 2]);
       Cq.template block<2, 2>(2 * h, 3 * H.body_a).setIdentity();
       Cq.template block<2, 1>(2 * h, 3 * H.body_a + 2) = Ra.dapply(H.r_a);
       Cq.template block<2, 2>(2 * h, 3 * H.body_b) = -Eigen::Matrix2d::Identity();
@@ -71,10 +74,10 @@ class HingedSystem {
   /// Solves the augmented system for accelerations and multipliers. M_blocks[b] is body b's 3x3
   /// (symmetric positive definite) mass matrix. Returns false if a block is singular.
   bool solve(const VecQ& q, const VecQ& qd, const std::array<Mat3, NB>& M_blocks, const VecQ& f,
-             VecQ& qdd, VecC& lambda) const {
+             VecQ& qdd, VecC& lambda, const std::array<Rot2, NB>* R = nullptr) const {
     MatCQ Cq;
     VecC gamma;
-    jacobian(q, qd, Cq, &gamma);
+    jacobian(q, qd, Cq, &gamma, R);
     // Minv * [f, Cq^T] body by body, with the closed-form inverse of each symmetric 3x3 block
     // (cofactors; a factorisation with a matrix right-hand side went through Eigen's general
     // triangular-solve path and cost more than the forces).

@@ -67,6 +67,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   // ------------------------------------------------------------------ hull (strip theory)
   const Vec3 qh = s.q.segment<3>(0), vh = s.qd.segment<3>(0);
   const Rot2 Rh(qh[2]);
+  std::array<Rot2, 3> body_rot{Rh, Rh, Rh};  // hull, foil 1, foil 2 (foils set below)
   M[0].setZero();
   M[0].diagonal() << m.hull_mass + m.hull_surge_added_mass, m.hull_mass, m.hull_inertia;
   Vec3 fh(0.0, -m.hull_mass * g, 0.0);
@@ -171,6 +172,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     const int o = 3 * (i + 1);
     const Vec3 qf = s.q.segment<3>(o), vf = s.qd.segment<3>(o);
     const Rot2 Rf(qf[2]);
+    body_rot[i + 1] = Rf;
     const Vec2 n = Rf.normal(), ec = Rf.chord();
     Mat3& Mf = M[i + 1];
     Mf.setZero();
@@ -277,7 +279,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   }
   f.segment<3>(0) = fh;
 
-  if (!m.system.solve(s.q, s.qd, M, f, qdd, lambda)) return false;
+  if (!m.system.solve(s.q, s.qd, M, f, qdd, lambda, &body_rot)) return false;
 
   if (out) {
     for (int i = 0; i < 2; ++i) {

@@ -54,7 +54,13 @@ TEST(Towing, StillWaterResistanceIsFrictionPlusWaveMakingAndFoilsFeelSectionDrag
 // it accelerated itself to 2 m/s). Reference: energy conservation; Theodorsen's C(k) = 1 forces
 // are energy-neutral, drag and hull friction dissipate.
 TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
+  for (double ds : {0.0, 1.0}) {
+  SCOPED_TRACE(ds > 0 ? "dynamic stall on" : "quasi-steady stall");
   wavecat::CaseSpec cs = towed_case(0.0, 0.0);
+  // Also with the dynamic stall model: a lagged separation point gives hysteresis loops in
+  // lift, which can feed energy into a pitching foil (stall flutter); in still water it must not
+  // propel the boat.
+  cs.coef.foil_dynamic_stall = ds;
   cs.build.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
   const wavecat::Model m = wavecat::build_model(cs.vessel, cs.coef, cs.wave, cs.build);
   wavecat::State s = wavecat::rest_state(m);
@@ -70,6 +76,7 @@ TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
   wavecat::run(m, s, o);
   EXPECT_LT(u_max, 1.0);   // never speeds up
   EXPECT_LT(u_end, 0.3);   // and keeps slowing down (friction at low Re)
+  }
 }
 
 // Waves give the held boat a forward foil thrust (the paper's propulsion mechanism) that grows

@@ -96,6 +96,18 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
       EXPECT_TRUE(t["validated_cfd"].get<bool>());
     }
   EXPECT_TRUE(found);
+  // What `forecast` reports at each CFD cell, next to the fixed window: every cell is there, the
+  // flag follows the 2.5 % rule, and the reference cell 0.25 m / 8 m (steady well inside both
+  // runs) agrees within it. Measured: 15 of 16 cells within 1.4 %; 0.20 m / 8 m is metastable
+  // (the forecast stops on a 0.46 m/s plateau that jumps to 0.65 m/s at ~210 s).
+  ASSERT_EQ(j["forecast_consistency"].size(), 16u);
+  for (const auto& f : j["forecast_consistency"]) {
+    ASSERT_TRUE(f["forecast_mps"].is_number()) << f.dump();
+    const double d = f["rel_difference"];
+    EXPECT_EQ(f["metastable"].get<bool>(), std::abs(d) > 0.025) << f.dump();
+    if (std::abs(f["wave_height_m"].get<double>() - 0.25) < 1e-9 && std::abs(f["wavelength_m"].get<double>() - 8) < 1e-9)
+      EXPECT_LT(std::abs(d), 0.025) << f.dump();
+  }
   if (!pass) {
     // The shipped model misses the targets (see calibration/REPORT.md): with thresholds that any
     // finite result meets and no trend requirement, the same run passes and exits 0.

@@ -238,6 +238,12 @@ int run_validate(const ValidateOptions& o) {
       j["cross_validation"]["mean_abs_rel_error"] = num_or_null(r.cross_validation_mean_abs.value_or(std::nan("")));
       j["cross_validation"]["max_abs_rel_error"] = num_or_null(r.cross_validation_max_abs.value_or(std::nan("")));
     }
+    j["forecast_consistency"] = nlohmann::ordered_json::array();
+    for (const auto& f : r.forecast_consistency)
+      j["forecast_consistency"].push_back({{"wave_height_m", f.wave_height}, {"wavelength_m", f.wavelength},
+                                          {"window_mps", num_or_null(f.window)}, {"forecast_mps", num_or_null(f.forecast)},
+                                          {"rel_difference", num_or_null(f.relative_difference)},
+                                          {"metastable", f.metastable}, {"error", f.error}});
     j["checks"] = nlohmann::ordered_json::array();
     for (const auto& ck : r.checks)
       j["checks"].push_back({{"name", ck.name}, {"value", num_or_null(ck.value)}, {"limit", ck.limit}, {"pass", ck.pass}});

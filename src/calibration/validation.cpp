@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "sim/forecast.hpp"
 #include "vessel/vessel_io.hpp"
 
 namespace wavecat {
@@ -108,6 +109,41 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
       throw std::runtime_error("model fails at H = " + f3(co.wave_height) + " m, lambda = " +
                                f3(co.wavelength) + " m: " + co.error);
   for (const auto& d : sets) rep.datasets.push_back(summarise(d, ref.dataset(d), cells));
+
+  // ---- what `forecast` says at the same cells (warm start, steady detection, the forecast's
+  // own defaults for duration and tolerance)
+  {
+    std::vector<std::pair<double, double>> fc_hl;
+    for (const auto& p : ref.cfd_velocity) fc_hl.push_back({p.wave_height_m, p.wavelength_m});
+    std::vector<ForecastConsistencyRow> rows(fc_hl.size());
+    parallel_for(static_cast<int>(fc_hl.size()), opt.threads, [&](int k) {
+      ForecastConsistencyRow& r = rows[k];
+      r.wave_height = fc_hl[k].first;
+      r.wavelength = fc_hl[k].second;
+      const CellOutput* co = find_cell(cells, r.wave_height, r.wavelength);
+      r.window = co ? co->velocity : std::nan("");
+      try {
+        CaseSpec cs;
+        cs.vessel = v;
+        cs.coef = c;
+        cs.wave.height = r.wave_height;
+        cs.wave.wavelength = r.wavelength;
+        cs.wave.depth = opt.eval.depth;
+        cs.wave.theory = opt.eval.theory;
+        cs.run.dt = opt.eval.dt;
+        const Summary s = forecast(cs).summary;
+        r.forecast = s.velocity_mean;
+        r.steady = s.steady;
+        r.time_to_steady = s.time_to_steady;
+      } catch (const std::exception& e) {
+        r.forecast = std::nan("");
+        r.error = e.what();
+      }
+      r.relative_difference = (r.forecast - r.window) / r.window;
+      r.metastable = !(std::abs(r.relative_difference) <= kMetastableTolerance);
+    });
+    rep.forecast_consistency = rows;
+  }
 
   // ---- Table 6 quantities
   // The CFD's numerical uncertainty of V_C (paper Tables 3 and 5 at 0.25 m / 8 m): grid U_G =
@@ -349,6 +385,25 @@ std::string format_validation(const ValidationReport& r) {
       std::snprintf(b, sizeof b, "  mean abs error %.1f %%, max %.1f %%\n", 100 * *r.cross_validation_mean_abs, 100 * *r.cross_validation_max_abs);
       o << b;
     }
+  }
+  if (!r.forecast_consistency.empty()) {
+    int n_meta = 0;
+    for (const auto& f : r.forecast_consistency) n_meta += f.metastable;
+    o << "\nforecast vs the fixed window (CFD cells; forecast = warm start + steady detection)\n";
+    o << "  H (m)  lambda   window (m/s) forecast (m/s)   diff  steady after\n";
+    for (const auto& f : r.forecast_consistency) {
+      if (std::isfinite(f.forecast))
+        std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f %14.4f %+6.1f%%  %s%s\n", f.wave_height, f.wavelength, f.window,
+                      f.forecast, 100 * f.relative_difference,
+                      f.steady ? (std::to_string(static_cast<int>(std::lround(f.time_to_steady))) + " s").c_str() : "not steady",
+                      f.metastable ? "   <- metastable: forecast and window see different states" : "");
+      else
+        std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f   forecast failed: %s\n", f.wave_height, f.wavelength, f.window, f.error.c_str());
+      o << b;
+    }
+    std::snprintf(b, sizeof b, "  %d of %zu cells differ by more than %.1f %%\n", n_meta, r.forecast_consistency.size(),
+                  100 * kMetastableTolerance);
+    o << b;
   }
   o << "\nChecks\n";
   for (const auto& c : r.checks) {

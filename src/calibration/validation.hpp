@@ -81,6 +81,22 @@ struct CrossValidationRow {
   std::string error;
 };
 
+/// One CFD cell as `forecast` reports it (warm start, steady-state detection) next to the fixed
+/// window of the fit and validation. They differ where the boat sits on a long plateau that the
+/// steady detector accepts but that ends later (a metastable state).
+struct ForecastConsistencyRow {
+  double wave_height = 0, wavelength = 0;
+  double window = 0;    ///< V_C over the fixed window (what validate compares), m/s
+  double forecast = 0;  ///< V_C that `forecast` reports, m/s (NaN when it failed)
+  bool steady = false;  ///< forecast reached its steady criterion
+  double time_to_steady = 0;  ///< s
+  double relative_difference = 0;
+  bool metastable = false;    ///< |difference| > kMetastableTolerance
+  std::string error;
+};
+/// 2.5 %: above the slow wander of a steady cell (~2 %), below the gap between branches.
+constexpr double kMetastableTolerance = 0.025;
+
 struct ValidationOptions {
   EvalOptions eval;
   int threads = 0;
@@ -104,6 +120,7 @@ struct ValidationReport {
   std::optional<FitResult> holdout_fit;
   std::vector<CrossValidationRow> cross_validation;
   std::optional<double> cross_validation_mean_abs, cross_validation_max_abs;
+  std::vector<ForecastConsistencyRow> forecast_consistency;  ///< CFD V_C cells
   std::vector<Check> checks;
   bool pass = false;
   std::vector<std::string> failed;  ///< names of failed checks

@@ -270,6 +270,8 @@ TEST(Calibration, BrokenConfigurationGivesFileLineColumn) {
   expect_error([&] { load_calibration_config(p); }, p + ":2:22: ", "outside its range");
   write_text(p, "[model]\nno_such = 1.0\n");
   expect_error([&] { load_calibration_config(p); }, p + ":2:11: ", "not a model coefficient");
+  write_text(p, "[model]\nform_factor = 1.0\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
+  expect_error([&] { load_calibration_config(p); }, p + ": ", "both held fixed");
   std::remove(p.c_str());
 }
 

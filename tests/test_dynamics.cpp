@@ -323,12 +323,13 @@ TEST(ForecastStillWater, NoWavesMeansNoThrust) {
 }
 
 // Steep short waves (H = 0.4 m, lambda = 5 m, H/lambda = 0.08, well below breaking at 1/7) drive
-// the foils onto their stops every period. At the default 0.05 s step (and the forecast's
-// 0.125 s start-up step) RK4 used to throw the foil through its 2000 N m/rad stop ("diverged");
-// the simulator now sub-steps contact at <= 0.025 s. Reference: the same case run from rest at
-// a quarter of the default step (0.0125 s), where the contact is resolved without sub-stepping.
-// 5 %: the speed in this case wanders by ~2 % between windows (0.1627 / 0.1665 m/s at 0.025 /
-// 0.02 s, measured), while a mishandled contact changes it by tens of per cent or diverges.
+// the foils onto their stops every period. Without sub-stepping, RK4 threw the foil through its
+// 2000 N m/rad stop at the forecast's former 0.125 s start-up step ("diverged"), and at 0.05 s it
+// runs but gives 0.062 m/s, 23 % low; the simulator now sub-steps contact at <= 0.025 s.
+// Reference: the same case run from rest at a quarter of the default step (0.0125 s), where the
+// contact is resolved without sub-stepping. 5 %: the speed in this case wanders by a few % between
+// windows (0.0767 / 0.0796 m/s at 0.025 / 0.02 s with the shipped calibration, measured), while a
+// mishandled contact changes it by tens of per cent or diverges.
 TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
   CaseSpec cs = default_case(0.4, 5.0);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);

@@ -374,7 +374,8 @@ TEST(Optimise, InfeasibleStartDoesNotAbort) {
 // on its stop"); softer springs let the flow move it and the boat sails. Searching foil1.stiffness
 // on [5, 5000] from 100 N m/rad, COBYLA's first step lands among jammed designs: they are scored,
 // noted on stderr and in the JSON, have an empty objective in the history, and the search goes on
-// to a design that sails; the CLI exits 0.
+// to designs that run to the end (with the stops at 5 deg none of them sails well: the best
+// reaches a few cm/s at most); the CLI exits 0.
 TEST(OptimiseCli, DivergingDesignsDoNotAbort) {
   const fs::path d = scratch();
   const CliRun r = run_wavecat("optimise --vary foil1.stiffness=5:5000 --set foil1.stop_angle=5 --set foil1.neutral_angle=20 "

@@ -7,6 +7,7 @@
 
 #include "hydro/foil.hpp"
 #include "hydro/hull.hpp"
+#include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -63,8 +64,15 @@ TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
   cs.coef.foil_dynamic_stall = ds;
   cs.build.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
   const wavecat::Model m = wavecat::build_model(cs.vessel, cs.coef, cs.wave, cs.build);
-  wavecat::State s = wavecat::rest_state(m);
+  // Start with the foils pitched 25 deg nose-down on their hinges, moving at 1 m/s, and (for the
+  // dynamic stall model) with their flow fully separated (f = 0, as after a stall): the hinge
+  // springs swing them back through the stall range while the separation point lags behind,
+  // which is where a hysteresis loop could pump energy.
+  wavecat::State s = wavecat::assemble_state(m, 0.0, m.rest_z, m.rest_theta, 25.0 * M_PI / 180.0,
+                                             25.0 * M_PI / 180.0);
   for (int b = 0; b < 3; ++b) s.qd[3 * b] = 1.0;
+  if (ds > 0.0) s.aero[4] = s.aero[5] = 0.0;
+  double f_end = 0.0;
   wavecat::RunOptions o;
   o.duration = 60.0;
   o.stop_when_steady = false;
@@ -72,10 +80,13 @@ TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
   o.observer = [&](const wavecat::State& st, const wavecat::Outputs&) {
     u_end = st.qd[0];
     if (st.t > 1.0) u_max = std::max(u_max, st.qd[0]);
+    f_end = std::min(st.aero[4], st.aero[5]);
   };
   wavecat::run(m, s, o);
   EXPECT_LT(u_max, 1.0);   // never speeds up
   EXPECT_LT(u_end, 0.3);   // and keeps slowing down (friction at low Re)
+  // and the flow reattaches once the foils are back at small angles (Kirchhoff f -> 1).
+  if (ds > 0.0) EXPECT_GT(f_end, 0.95);
   }
 }
 

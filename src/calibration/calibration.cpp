@@ -357,6 +357,11 @@ CalibrationConfig load_calibration_config(const std::string& path) {
     }
   }
   if (cfg.parameters.empty()) throw std::runtime_error(path + ": no [[parameter]] to fit");
+  for (const auto& [name, val] : cfg.fixed)
+    for (const auto& fp : cfg.parameters)
+      if (fp.name == name)
+        throw std::runtime_error(path + ": " + name.substr(5) +
+                                 " is both held fixed in [model] and fitted in [[parameter]]: choose one");
   for (const auto& n : fit_dataset_names())
     if (!cfg.datasets.count(n)) cfg.datasets[n] = DatasetSettings{};
   return cfg;

@@ -130,6 +130,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
         cs.wave.wavelength = r.wavelength;
         cs.wave.depth = opt.eval.depth;
         cs.wave.theory = opt.eval.theory;
+        cs.wave.heading = opt.eval.heading;
         cs.run.dt = opt.eval.dt;
         const Summary s = forecast(cs).summary;
         r.forecast = s.velocity_mean;
@@ -140,7 +141,8 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
         r.error = e.what();
       }
       r.relative_difference = (r.forecast - r.window) / r.window;
-      r.metastable = !(std::abs(r.relative_difference) <= kMetastableTolerance);
+      r.metastable = std::isfinite(r.relative_difference) &&
+                     std::abs(r.relative_difference) > kMetastableTolerance;
     });
     rep.forecast_consistency = rows;
   }

@@ -72,6 +72,12 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
 }
 
 FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
+  if (!std::isfinite(alpha)) {
+    const double nan = std::nan("");
+    FoilCoefficients c;
+    c.cl = c.cd = c.cm = c.alpha_effective = c.separation = nan;
+    return c;  // NaN in, NaN out (the simulator reports the non-finite state)
+  }
   if (!(alpha >= -M_PI && alpha <= M_PI)) alpha = std::remainder(alpha, 2.0 * M_PI);
   const double h = 2.0 * M_PI / kIntervals;
   const double x = (alpha + M_PI) / h;
@@ -93,10 +99,10 @@ FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
 }
 
 std::shared_ptr<const FoilCoefficientTable> foil_coefficient_table(const FoilModelParams& p) {
-  using Key = std::tuple<double, double, double, double>;
+  using Key = std::tuple<double, double, double, double, bool>;
   static std::mutex mu;
   static std::map<Key, std::shared_ptr<const FoilCoefficientTable>> cache;
-  const Key key{p.aspect_ratio, p.span_efficiency, p.lift_factor, p.drag_factor};
+  const Key key{p.aspect_ratio, p.span_efficiency, p.lift_factor, p.drag_factor, p.thin_airfoil};
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;

@@ -50,7 +50,7 @@ FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p
 /// finite_span_coefficients() tabulated once over alpha in [-pi, pi] at 0.1 deg spacing and read
 /// by monotone cubic Hermite (PCHIP) interpolation. The exact function costs six section
 /// evaluations (a sin/cos pair and a cubic each) per call and was ~20 % of a right-hand side;
-/// the table agrees with it to ~1e-5 where it is smooth and, at the stall break where the
+/// the table agrees with it to within 2e-4 where it is smooth and, at the stall break where the
 /// lifting-line solution drops by 0.6 in cl within 0.3 deg, stays between its neighbouring
 /// values (tested). Both are far inside the polar's own uncertainty.
 class FoilCoefficientTable {
@@ -103,7 +103,10 @@ FoilForce circulatory_force(double Wx, double Wz, double chord_x, double chord_z
 /// stall keeps attached lift for a while (stall delay, lift overshoot), and reattaches late on
 /// the way down (hysteresis). Applied for |alpha| <= 30 deg and faded out by 40 deg: beyond that
 /// the flow is a bluff-body wake that Kirchhoff's relation does not describe. Vortex shedding
-/// and its lift/moment peak are not modelled.
+/// and its lift/moment peak are not modelled, and only the lift changes: drag and moment stay
+/// at their static (at stall: separated) values, so a foil whose flow is still attached keeps
+/// the static post-stall pressure drag. Leishman-Beddoes also restore the chordwise suction
+/// (eta cl_att alpha sqrt f); that is left out, which understates the thrust of this variant.
 struct SeparationLag {
   static double kirchhoff(double f) {
     const double r = 0.5 * (1.0 + std::sqrt(std::clamp(f, 0.0, 1.0)));

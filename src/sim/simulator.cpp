@@ -18,10 +18,11 @@ namespace {
 constexpr int kSteadyBlockPeriods = 4;
 /// Longest substep while a foil is in (or within kStopMargin of) its stop, s: the shorter of
 /// 0.025 s and kStopOmegaStep / (the stop's natural frequency), at most kMaxStopSubsteps per
-/// step. At 0.05 s steps steep short waves (H/lambda = 0.08 at lambda = 5 m) threw the default
-/// foil (2000 N m/rad stop, ~10 rad/s) through its stop; 0.025 s resolves the contact
-/// (measured: 0.1627 vs 0.1665 m/s at 0.025 / 0.02 s), and omega h <= 1 keeps RK4 (stable to
-/// omega h = 2.8) accurate on stiffer stops.
+/// step. Without it, steep short waves (H/lambda = 0.08 at lambda = 5 m) threw the default foil
+/// (2000 N m/rad stop, ~14 rad/s) through its stop at the then 0.125 s start-up step, and at
+/// 0.05 s gave a speed 23 % low (0.062 against 0.080 m/s at 0.0125 s, shipped calibration);
+/// 0.025 s resolves the contact, and omega h <= 1 keeps RK4 (stable to omega h = 2.8) accurate
+/// on stiffer stops.
 constexpr double kStopSubstep = 0.025;
 constexpr double kStopOmegaStep = 1.0;
 constexpr int kMaxStopSubsteps = 64;

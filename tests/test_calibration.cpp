@@ -169,6 +169,27 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
   std::remove(path.c_str());
 }
 
+// [model] values are applied to the model the fit runs: a twin experiment whose data were made
+// with a non-default viscous heave damping is fitted back only when that value is held fixed, and
+// the written coefficients carry it.
+TEST(Calibration, ModelTableValuesAreHeldDuringTheFit) {
+  const Vessel v = bundled_vessel();
+  Coefficients truth;
+  truth.form_factor = 0.30;
+  truth.hull_viscous_heave = 2.0;  // default 0.5
+  const ReferenceSet ref = synthetic(v, truth, short_runs());
+  CalibrationConfig cfg = twin_config();
+  cfg.parameters.resize(1);  // form factor only
+  cfg.fixed = {{"coef.hull_viscous_heave", 2.0}};
+  FitOptions fo;
+  fo.fit = "cfd";
+  fo.threads = 2;
+  const FitResult r = calibrate(v, Coefficients{}, ref, cfg, fo);
+  EXPECT_EQ(r.coef.hull_viscous_heave, 2.0);
+  EXPECT_NEAR(r.coef.form_factor, 0.30, 0.01 * 0.30) << r.message;
+  for (const auto& row : r.residuals) EXPECT_LT(std::abs(row.relative_error), 2e-3) << row.dataset;
+}
+
 TEST(Calibration, CoefficientWithoutEffectIsNotIdentifiable) {
   // The exponent m of the empirical added resistance c (L/lambda)^m has no effect while c = 0
   // (its default): the data cannot constrain it, and it must be reported as not identifiable,

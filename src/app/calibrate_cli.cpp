@@ -165,6 +165,7 @@ int run_validate(const ValidateOptions& o) {
     plain.holdout_tank = false;
     plain.cross_validate = false;
     plain.covariance.reset();
+    plain.forecast_consistency = false;
     std::string table = "\nModel variants at the shipped coefficients (not refitted): mean abs error per dataset\n";
     char line[256];
     std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", "variant", "CFD V_C", "tank V_C", "T_S", "R_hull", "trends");
@@ -290,7 +291,7 @@ CLI::App* add_validate_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--thresholds", o->thresholds, "acceptance thresholds (default calibration/thresholds.toml)");
   c->add_option("--holdout", o->holdout, "tank: fit on CFD data only, then predict the tank points")->check(CLI::IsMember({"tank"}));
   c->add_flag("--cross-validate", o->cross_validate, "leave-one-out over the 16 CFD V_C cells (slow)");
-  c->add_flag("--variants", o->variants, "also compare the model variants (unsteady lift, added-resistance and wave-making terms off) side by side");
+  c->add_flag("--variants", o->variants, "also compare the model variants (unsteady lift, dynamic stall, added-resistance and wave-making terms off) side by side");
   c->add_flag("--json", o->json, "print one JSON object");
   c->add_option("--threads", o->threads, "worker threads (default 0 = all cores)");
   run = [o] { return run_validate(*o); };

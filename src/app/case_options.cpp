@@ -29,6 +29,13 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
   if (coef_path) *coef_path = cp;
 }
 
+void add_vessel_options(CLI::App* c, std::string& vessel_file, std::string& coefficients_file,
+                        std::vector<std::string>& sets) {
+  c->add_option("--vessel", vessel_file, "vessel file (TOML); default data/vessels/wave-controller.toml");
+  c->add_option("--coefficients", coefficients_file, "model coefficients file (TOML); default calibration/coefficients.toml");
+  c->add_option("--set", sets, "override a parameter, NAME=VALUE in the unit `wavecat params` lists (repeatable)");
+}
+
 void apply_run_settings(double depth, double dt, double duration, const std::string& theory,
                         CaseSpec& cs) {
   auto bad = [](const std::string& m) { throw std::invalid_argument(m); };

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "sim/forecast.hpp"
@@ -17,6 +18,11 @@ namespace wavecat::app {
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,
                                   std::string* vessel_path = nullptr, std::string* coef_path = nullptr);
+
+/// Registers --vessel, --coefficients and --set (repeatable) on a command: the inputs of
+/// load_vessel_and_coefficients().
+void add_vessel_options(CLI::App* c, std::string& vessel_file, std::string& coefficients_file,
+                        std::vector<std::string>& sets);
 
 /// Checks and applies the run settings common to all commands; one-line std::invalid_argument
 /// naming the option and its range otherwise.

@@ -42,12 +42,6 @@ struct CaseOptions {
   bool no_band = false;  // forecast: skip the +-1 sigma band (12 extra runs)
 };
 
-void add_vessel_options(CLI::App* c, CaseOptions& o) {
-  c->add_option("--vessel", o.vessel_file, "vessel file (TOML); default data/vessels/wave-controller.toml");
-  c->add_option("--coefficients", o.coefficients_file, "model coefficients file (TOML); default calibration/coefficients.toml");
-  c->add_option("--set", o.sets, "override a parameter, NAME=VALUE in the unit `wavecat params` lists (repeatable)");
-}
-
 void add_case_options(CLI::App* c, CaseOptions& o, bool wave_required) {
   auto* h = c->add_option("--wave-height", o.wave_height, "regular wave height H (crest to trough), m; 0 = still water");
   auto* l = c->add_option("--wavelength", o.wavelength, "wavelength lambda, m");
@@ -58,7 +52,7 @@ void add_case_options(CLI::App* c, CaseOptions& o, bool wave_required) {
   c->add_option("--dt", o.dt, "time step, s (default " + format_g(RunOptions{}.dt, 6) + ")");
   c->add_option("--duration", o.duration, "longest simulated time, s");
   o.tow_option = c->add_option("--tow-speed", o.tow_speed, "towing-tank mode: hold the hull's surge speed at V m/s and report the mean thrust and resistance there (default: self-propelled)");
-  add_vessel_options(c, o);
+  add_vessel_options(c, o.vessel_file, o.coefficients_file, o.sets);
   c->add_flag("--json", o.json, "print one JSON object instead of the table");
 }
 
@@ -240,7 +234,7 @@ int run_cli(int argc, char** argv) {
   add_case_options(s, so, true);
   s->add_option("--out", sim_out, "output CSV file")->required();
   auto* p = app.add_subcommand("params", "list every parameter: name, unit, value, default, range, meaning");
-  add_vessel_options(p, po);
+  add_vessel_options(p, po.vessel_file, po.coefficients_file, po.sets);
   p->add_flag("--json", params_json, "JSON array");
   std::function<int()> run_sweep;
   auto* sw = add_sweep_command(app, run_sweep);

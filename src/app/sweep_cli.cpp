@@ -290,9 +290,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--depth", o->depth, "water depth, m")->capture_default_str();
   c->add_option("--dt", o->dt, "time step, s")->capture_default_str();
   c->add_option("--duration", o->duration, "longest simulated time per case, s")->capture_default_str();
-  c->add_option("--vessel", o->vessel_file, "vessel file (TOML); default data/vessels/wave-controller.toml");
-  c->add_option("--coefficients", o->coefficients_file, "model coefficients file (TOML); default calibration/coefficients.toml");
-  c->add_option("--set", o->sets, "override a parameter, NAME=VALUE in the unit `wavecat params` lists (repeatable)");
+  add_vessel_options(c, o->vessel_file, o->coefficients_file, o->sets);
   run = [o] { return cmd_sweep(*o); };
   return c;
 }

@@ -85,6 +85,20 @@ std::string f3(double x) {
   return b;
 }
 
+/// The forecast of one cell with the validation's wave and step settings.
+CaseSpec cell_case(const Vessel& v, const Coefficients& c, double H, double L, const EvalOptions& e) {
+  CaseSpec cs;
+  cs.vessel = v;
+  cs.coef = c;
+  cs.wave.height = H;
+  cs.wave.wavelength = L;
+  cs.wave.depth = e.depth;
+  cs.wave.theory = e.theory;
+  cs.wave.heading = e.heading;
+  cs.run.dt = e.dt;
+  return cs;
+}
+
 }  // namespace
 
 ValidationReport validate(const Vessel& v, const Coefficients& c, const ReferenceSet& ref,
@@ -112,7 +126,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
 
   // ---- what `forecast` says at the same cells (warm start, steady detection, the forecast's
   // own defaults for duration and tolerance)
-  {
+  if (opt.forecast_consistency) {
     std::vector<std::pair<double, double>> fc_hl;
     for (const auto& p : ref.cfd_velocity) fc_hl.push_back({p.wave_height_m, p.wavelength_m});
     std::vector<ForecastConsistencyRow> rows(fc_hl.size());
@@ -123,16 +137,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
       const CellOutput* co = find_cell(cells, r.wave_height, r.wavelength);
       r.window = co ? co->velocity : std::nan("");
       try {
-        CaseSpec cs;
-        cs.vessel = v;
-        cs.coef = c;
-        cs.wave.height = r.wave_height;
-        cs.wave.wavelength = r.wavelength;
-        cs.wave.depth = opt.eval.depth;
-        cs.wave.theory = opt.eval.theory;
-        cs.wave.heading = opt.eval.heading;
-        cs.run.dt = opt.eval.dt;
-        const Summary s = forecast(cs).summary;
+        const Summary s = forecast(cell_case(v, c, r.wave_height, r.wavelength, opt.eval)).summary;
         r.forecast = s.velocity_mean;
         r.steady = s.steady;
         r.time_to_steady = s.time_to_steady;
@@ -178,17 +183,10 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     t.validated_cfd = std::abs(t.E_cfd) <= t.U_V_cfd;
     if (opt.covariance) {
       try {
-        CaseSpec cs;
-        cs.vessel = v;
-        cs.coef = c;
-        cs.wave.height = t.wave_height;
-        cs.wave.wavelength = t.wavelength;
-        cs.wave.depth = opt.eval.depth;
-        cs.wave.theory = opt.eval.theory;
-        cs.run.dt = opt.eval.dt;
         CoefficientCovariance cov = *opt.covariance;
         cov.eval = opt.eval;
-        t.U_coef = velocity_uncertainty(cs, cov, opt.threads).sigma;
+        t.U_coef = velocity_uncertainty(cell_case(v, c, t.wave_height, t.wavelength, opt.eval), cov,
+                                        opt.threads).sigma;
       } catch (const std::exception&) {
         t.U_coef = std::nan("");
       }

@@ -104,6 +104,7 @@ struct ValidationOptions {
   std::optional<CoefficientCovariance> covariance;  ///< for U_coef
   bool holdout_tank = false;
   bool cross_validate = false;
+  bool forecast_consistency = true;  ///< run `forecast` at every CFD cell beside the window
   /// For hold-out and cross-validation refits.
   std::optional<CalibrationConfig> config;
   Coefficients fit_start;                           ///< start of the hold-out refit

@@ -125,6 +125,8 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   const double stop_substep =
       std::min({kStopSubstep, kStopOmegaStep / std::max(m.foils[0].stop_omega, 1e-9),
                 kStopOmegaStep / std::max(m.foils[1].stop_omega, 1e-9)});
+  const int nsub_stop =
+      std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9)));
   // One RK4 step of length h from s (w.a1, w.r1 hold the derivative at s).
   auto rk4 = [&](State& st, double h) {
     w.s2 = st; w.s2.t = st.t + 0.5 * h;
@@ -169,7 +171,6 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
         res = std::max(res, m.system.project(s.q, s.qd, inv_mass));
       }
     };
-    const int nsub_stop = std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9)));
     const bool near_stop = near_a_stop(s, kStopMargin);
     advance(near_stop ? nsub_stop : 1);
     if (!near_stop && nsub_stop > 1 && s.q.allFinite() && near_a_stop(s, 0.0)) {

@@ -53,20 +53,21 @@ struct WindowMean {
   double t0 = 0, t1 = 0, u = 0, T = 0, R = 0;
 };
 
-WindowMean window_mean(const std::vector<Sample>& s, double psi_lo, double psi_hi) {
+WindowMean window_mean(const std::vector<Sample>& s, double psi_lo, double psi_hi,
+                       double Sample::*key = &Sample::psi) {
   WindowMean w;
   const int n = static_cast<int>(s.size());
-  if (n < 2 || s.front().psi > psi_lo || s.back().psi < psi_hi) return w;
+  if (n < 2 || s.front().*key > psi_lo || s.back().*key < psi_hi) return w;
   // Sample-interval [j, j+1] containing the phase p (psi increasing in practice; scan from the
   // end so that a non-monotone start-up cannot confuse the window).
   auto locate = [&](double p) {
     int j = n - 2;
-    while (j > 0 && s[j].psi > p) --j;
+    while (j > 0 && s[j].*key > p) --j;
     return j;
   };
   auto frac = [&](int j, double p) {
-    const double d = s[j + 1].psi - s[j].psi;
-    return d > 0 ? std::clamp((p - s[j].psi) / d, 0.0, 1.0) : 0.0;
+    const double d = s[j + 1].*key - s[j].*key;
+    return d > 0 ? std::clamp((p - s[j].*key) / d, 0.0, 1.0) : 0.0;
   };
   const int ja = locate(psi_lo), jb = locate(psi_hi);
   const double fa = frac(ja, psi_lo), fb = frac(jb, psi_hi);
@@ -138,8 +139,22 @@ CellOutput evaluate_cell(const Vessel& v, const Coefficients& c, double wave_hei
     }
     const WindowMean prev = window_mean(samples, psi_end - 2.0 * two_pi_n, psi_end - two_pi_n);
     o.velocity = cur.u;
-    o.thrust = cur.T;
-    o.resistance = cur.R;
+    o.thrust_steady = cur.T;
+    o.resistance_steady = cur.R;
+    // The CFD's force window, wave periods 5-12 from rest (EvalOptions::force_window).
+    const double tau = m.wave.period();
+    const WindowMean su = window_mean(samples, 5.0 * tau, 12.0 * tau, &Sample::t);
+    if (su.ok) {
+      o.thrust_startup = su.T;
+      o.resistance_startup = su.R;
+      o.velocity_startup = su.u;
+    } else {
+      o.thrust_startup = o.resistance_startup = o.velocity_startup =
+          std::numeric_limits<double>::quiet_NaN();
+    }
+    const bool startup = opt.force_window == ForceWindow::StartUp;
+    o.thrust = startup ? o.thrust_startup : o.thrust_steady;
+    o.resistance = startup ? o.resistance_startup : o.resistance_steady;
     o.window_start = cur.t0;
     o.encounter_period = (cur.t1 - cur.t0) / opt.average_periods;
     o.velocity_previous_window = prev.ok ? prev.u : std::numeric_limits<double>::quiet_NaN();
@@ -247,7 +262,12 @@ CalibrationConfig load_calibration_config(const std::string& path) {
           if (s == "airy") cfg.eval.theory = WaveTheory::Airy;
           else if (s == "stokes5") cfg.eval.theory = WaveTheory::Stokes5;
           else cfg_error(path, rn, "theory must be \"airy\" or \"stokes5\"");
-        } else cfg_error(path, rn, "unknown key '" + n + "' in [run] (dt, duration, average_periods, depth, theory)");
+        } else if (n == "force_window") {
+          const std::string s = need_string(path, rn, n);
+          if (s == "steady") cfg.eval.force_window = ForceWindow::Steady;
+          else if (s == "startup") cfg.eval.force_window = ForceWindow::StartUp;
+          else cfg_error(path, rn, "force_window must be \"steady\" or \"startup\"");
+        } else cfg_error(path, rn, "unknown key '" + n + "' in [run] (dt, duration, average_periods, depth, theory, force_window)");
       }
       if (!(cfg.eval.dt > 0 && cfg.eval.dt <= 0.2)) cfg_error(path, *t, "[run] dt must be in (0, 0.2] s");
       if (!(cfg.eval.duration > 0 && cfg.eval.duration <= 1e5)) cfg_error(path, *t, "[run] duration must be in (0, 100000] s");
@@ -1024,6 +1044,8 @@ void write_coefficients_file(const std::string& path, const FitResult& r) {
   o << "average_periods = " << r.eval.average_periods << "\n";
   o << "depth = " << fmt17(r.eval.depth) << "\n";
   o << "theory = " << toml_string(theory_name(r.eval.theory)) << "\n";
+  o << "force_window = "
+    << toml_string(r.eval.force_window == ForceWindow::StartUp ? "startup" : "steady") << "\n";
   o << "\n[data]\n";
   for (const std::string d : {"cfd_velocity", "cfd_thrust", "cfd_resistance", "tank_velocity"}) {
     const DatasetStats s = stats_of(r, d);
@@ -1044,9 +1066,12 @@ void write_fit_report(const std::string& path, const FitResult& r) {
     << "` (hash `" << r.config_hash << "`)\n";
   std::snprintf(b, sizeof b,
                 "* runs: dt = %g s, fixed duration %g s from rest, mean over the last %d whole "
-                "encounter periods; %s waves, depth %g m\n",
+                "encounter periods; %s waves, depth %g m; T_S and R_hull over %s\n",
                 r.eval.dt, r.eval.duration, r.eval.average_periods,
-                r.eval.theory == WaveTheory::Airy ? "Airy" : "Stokes 5th", r.eval.depth);
+                r.eval.theory == WaveTheory::Airy ? "Airy" : "Stokes 5th", r.eval.depth,
+                r.eval.force_window == ForceWindow::StartUp
+                    ? "wave periods 5-12 from rest (the CFD's window)"
+                    : "the V_C window");
   o << b;
   std::snprintf(b, sizeof b,
                 "* Ceres: %s after %d iterations (%s); cost %.6g -> %.6g (data part %.6g, %d data "

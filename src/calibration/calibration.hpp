@@ -37,6 +37,19 @@ namespace wavecat {
 // Fixed-window evaluation
 
 /// How one calibration forecast is run.
+/// Which part of the run the model's T_S and R_hull are averaged over before they are compared
+/// with the CFD's Tables 9 and 10.
+enum class ForceWindow {
+  /// The V_C window: the last average_periods encounter periods (steady speed, where the model's
+  /// mean thrust equals its mean resistance).
+  Steady,
+  /// The CFD's own window (paper, section 3.1): "7 wave periods, from the 5th wave period to the
+  /// 12th", read as t = 5 tau .. 12 tau of the run from rest (tau = wave period). The boat is
+  /// still accelerating there, so T_S - R_hull is the inertia force of the speed-up; see
+  /// calibration/README.md ("T_S against R_hull").
+  StartUp,
+};
+
 struct EvalOptions {
   double dt = 0.05;            ///< s
   double duration = 180.0;     ///< simulated time from rest, s (fixed)
@@ -44,6 +57,7 @@ struct EvalOptions {
   double depth = 10.0;         ///< m
   WaveTheory theory = WaveTheory::Airy;
   Heading heading = Heading::Head;
+  ForceWindow force_window = ForceWindow::Steady;
 };
 
 struct CellOutput {
@@ -51,8 +65,11 @@ struct CellOutput {
   bool ok = false;
   std::string error;           ///< why not ok (divergence, bad input)
   double velocity = 0;         ///< V_C, m/s
-  double thrust = 0;           ///< T_S = T1 + T2, N
-  double resistance = 0;       ///< R_hull, N
+  double thrust = 0;           ///< T_S = T1 + T2 over EvalOptions::force_window, N
+  double resistance = 0;       ///< R_hull over EvalOptions::force_window, N
+  double thrust_steady = 0, resistance_steady = 0;     ///< over the V_C window, N
+  /// Over wave periods 5-12 from rest (ForceWindow::StartUp): N, N, m/s.
+  double thrust_startup = 0, resistance_startup = 0, velocity_startup = 0;
   double window_start = 0;     ///< s
   double encounter_period = 0; ///< mean over the window, s
   /// Mean speed over the N whole periods before the window (for the averaging-wander estimate).

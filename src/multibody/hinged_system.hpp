@@ -39,16 +39,59 @@ class HingedSystem {
 
   std::array<Hinge, NH> hinges;
 
+  using MatCC = Eigen::Matrix<double, NC, NC>;
+  using Rotations = std::array<Rot2, NB>;
+
+  /// The bodies' rotations at q (one sin/cos pair per body).
+  static Rotations rotations(const VecQ& q) {
+    Rotations R{};
+    for (int b = 0; b < NB; ++b) R[b] = Rot2(q[3 * b + 2]);
+    return R;
+  }
+
   /// Constraint residual C(q), m.
-  VecC residual(const VecQ& q) const {
+  VecC residual(const VecQ& q) const { return residual(q, rotations(q)); }
+
+  /// Constraint residual C(q), m, with the bodies' rotations R at q.
+  VecC residual(const VecQ& q, const Rotations& R) const {
     VecC C;
     for (int h = 0; h < NH; ++h) {
       const Hinge& H = hinges[h];
-      const Vec2 pa = q.template segment<2>(3 * H.body_a) + Rot2(q[3 * H.body_a + 2]).apply(H.r_a);
-      const Vec2 pb = q.template segment<2>(3 * H.body_b) + Rot2(q[3 * H.body_b + 2]).apply(H.r_b);
+      const Vec2 pa = q.template segment<2>(3 * H.body_a) + R[H.body_a].apply(H.r_a);
+      const Vec2 pb = q.template segment<2>(3 * H.body_b) + R[H.body_b].apply(H.r_b);
       C.template segment<2>(2 * h) = pa - pb;
     }
     return C;
+  }
+
+  /// Solves S x = b in place for a symmetric positive definite S by an unrolled Cholesky
+  /// factorisation (NC is 4 here; Eigen's LLT/LDLT of a fixed 4x4 took ~8 % of a forecast).
+  /// Returns false if S is not positive definite to round-off.
+  static bool cholesky_solve(const MatCC& S, VecC& b) {
+    double L[NC][NC] = {};
+    for (int j = 0; j < NC; ++j) {
+      double d = S(j, j);
+      for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+      if (!(d > 1e-14 * std::abs(S(j, j)))) return false;
+      L[j][j] = std::sqrt(d);
+      const double inv = 1.0 / L[j][j];
+      for (int i = j + 1; i < NC; ++i) {
+        double x = S(i, j);
+        for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
+        L[i][j] = x * inv;
+      }
+    }
+    for (int i = 0; i < NC; ++i) {  // L y = b
+      double x = b[i];
+      for (int k = 0; k < i; ++k) x -= L[i][k] * b[k];
+      b[i] = x / L[i][i];
+    }
+    for (int i = NC - 1; i >= 0; --i) {  // L^T x = y
+      double x = b[i];
+      for (int k = i + 1; k < NC; ++k) x -= L[k][i] * b[k];
+      b[i] = x / L[i][i];
+    }
+    return true;
   }
 
   /// Jacobian C_q and gamma at (q, q'). `R` (optional): the bodies' rotations at q, when the
@@ -90,13 +133,10 @@ class HingedSystem {
       Minv_CqT.template block<3, NC>(3 * b, 0).noalias() =
           Mi * Cq.template block<NC, 3>(0, 3 * b).transpose();
     }
-    Eigen::Matrix<double, NC, NC> S;
+    MatCC S;
     S.noalias() = Cq.lazyProduct(Minv_CqT);
-    Eigen::LLT<Eigen::Matrix<double, NC, NC>> llt(S);
-    if (llt.info() != Eigen::Success) return false;
-    VecC rhs = gamma;
-    rhs.noalias() = Cq.lazyProduct(Minv_f) - gamma;
-    lambda = llt.solve(rhs);
+    lambda.noalias() = Cq.lazyProduct(Minv_f) - gamma;
+    if (!cholesky_solve(S, lambda)) return false;
     qdd = Minv_f;
     qdd.noalias() -= Minv_CqT.lazyProduct(lambda);
     return true;
@@ -125,18 +165,24 @@ class HingedSystem {
   double project(VecQ& q, VecQ& qd, const VecQ& inv_mass, double tol = 1e-13,
                  int max_iter = 8) const {
     MatCQ Cq;
-    VecC C = residual(q);
+    Rotations R = rotations(q);
+    VecC C = residual(q, R);
     for (int it = 0; it < max_iter && C.cwiseAbs().maxCoeff() > tol; ++it) {
-      jacobian(q, qd, Cq, nullptr);
+      jacobian(q, qd, Cq, nullptr, &R);
       const Eigen::Matrix<double, NQ, NC> WCt = inv_mass.asDiagonal() * Cq.transpose();
-      const VecQ dq = -WCt * (Cq * WCt).ldlt().solve(C);
+      const MatCC S = Cq * WCt;
+      VecC x = C;
+      if (!cholesky_solve(S, x)) break;  // singular: leave q, the residual check reports it
+      const VecQ dq = -WCt * x;
       q += dq;
-      C = residual(q);
+      R = rotations(q);
+      C = residual(q, R);
       if (dq.cwiseAbs().maxCoeff() < tol) break;
     }
-    jacobian(q, qd, Cq, nullptr);
+    jacobian(q, qd, Cq, nullptr, &R);
     const Eigen::Matrix<double, NQ, NC> WCt = inv_mass.asDiagonal() * Cq.transpose();
-    qd -= WCt * (Cq * WCt).ldlt().solve(Cq * qd);
+    VecC x = Cq * qd;
+    if (cholesky_solve(Cq * WCt, x)) qd -= WCt * x;
     return C.cwiseAbs().maxCoeff();
   }
 };

@@ -17,6 +17,7 @@ using Mat3 = Eigen::Matrix3d;
 
 struct Rot2 {
   double c = 1, s = 0;
+  Rot2() = default;  ///< identity
   explicit Rot2(double theta) : c(std::cos(theta)), s(std::sin(theta)) {}
   Rot2(double c_, double s_) : c(c_), s(s_) {}
   /// R r: body vector to earth. Vectors are (x, z) stored as [0], [1].

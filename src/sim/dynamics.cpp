@@ -83,13 +83,19 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double hull_fx = 0.0;     // hydrodynamic x-force on the hull (without the surge added mass)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
-  // Flow at every strip's sampling point, in one sweep along the (straight) keel line.
-  std::array<FlowPoint, kMaxStrips> strip_flow;
+  // Flow at every strip's sampling point, in one sweep along the (straight) keel line. The buffer
+  // is left uninitialised on purpose: flow_line writes the n_strips entries that are read, and
+  // zeroing all kMaxStrips FlowPoints cost ~8 % of a right-hand side.
+  union StripFlow {
+    FlowPoint f[kMaxStrips];
+    StripFlow() {}
+  } strip_buf;
+  FlowPoint* const strip_flow = strip_buf.f;
   if (waves) {
     const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
     const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
     m.wave.flow_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
-                     strip_flow.data());
+                     strip_flow);
   }
   for (int i = 0; i < m.n_strips; ++i) {
     const HullStrip& st = m.strips[i];
@@ -150,10 +156,10 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
         // Fn^1.5 exp(-3.5 Fn); normalised to 1 at Fn = 0.12, so the drift force at rest is 27 %
         // of that under way and a boat starting from rest is not pushed backward by it.
         const double B = m.vessel.hull.beam;
-        const double a2 = Fn < 0.12 ? 0.0072 + 0.1676 * Fn : std::pow(Fn, 1.5) * std::exp(-3.5 * Fn);
+        const double a2 = Fn < 0.12 ? 0.0072 + 0.1676 * Fn : Fn * std::sqrt(Fn) * std::exp(-3.5 * Fn);
         const double a2_ref = 0.0072 + 0.1676 * 0.12;
-        const double sigma = cf.added_resistance_empirical * (a2 / a2_ref) *
-                             std::pow(L / m.wave.spec().wavelength, cf.added_resistance_exponent);
+        const double sigma =
+            cf.added_resistance_empirical * (a2 / a2_ref) * m.added_resistance_length_factor;
         Raw += 2.0 * sigma * rho * g * za * za * B * B / L;
       }
     }

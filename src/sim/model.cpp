@@ -162,6 +162,8 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   }
   m.heave_natural_omega = std::sqrt(c33 / vertical_mass);
   m.ramp_time = opt.ramp_periods * m.wave.period();
+  m.added_resistance_length_factor =
+      std::pow(v.hull.length / m.wave.spec().wavelength, c.added_resistance_exponent);
   // The rest state is the free-floating equilibrium: no towing carriage pulling on it.
   const double tow = m.switches.tow_speed;
   m.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();

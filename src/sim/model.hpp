@@ -74,6 +74,9 @@ struct Model {
   double displacement_volume = 0; ///< hulls at rest, m^3
   double bluntness = 0;           ///< Fujii-Takahashi bluntness coefficient B_f of the bow, -
   double reflection_draft_factor = 0; ///< Fujii-Takahashi alpha_d(kT) = pi^2 I1^2 / (pi^2 I1^2 + K1^2), -
+  /// (L / lambda)^m of the empirical added resistance (coef.added_resistance_exponent m), -;
+  /// constant for a model, so not recomputed in every right-hand side.
+  double added_resistance_length_factor = 0;
   double keel_to_cg = 0;          ///< vcg, m
   double design_waterline_z = 0;  ///< still waterline in the hull body frame at rest, m
 

@@ -310,6 +310,34 @@ void RegularWave::flow_line(double x0, double z0, double dx, double dz, int n, d
 }
 
 FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclamped) const {
+  if (nharm_ == 1) {
+    // Airy: the j = 1 term of the general case below, written out (same operations, same
+    // result; without the harmonic bookkeeping it is half the cost, and the hull strips call
+    // this 24 times per right-hand side).
+    const double eta = eta_amp_[1] * c1;
+    double E = E_unclamped;
+    if (z > eta || z < -spec_.depth || E <= 0.0) {
+      if (z > eta) z = eta;
+      if (z < -spec_.depth) z = -spec_.depth;
+      E = std::exp(k_ * z);
+    }
+    const double F = deep_ ? 0.0 : q_ / E;
+    const double ch = (E + F) * den_[1], sh = (E - F) * den_[1];
+    const double va = vel_amp_[1], ja = jvel_amp_[1];
+    const double U = va * ch * c1, W = va * sh * s1;
+    const double Uth = -(ja * ch * s1), Wth = ja * sh * c1;
+    FlowPoint p;
+    p.u = dir_ * U;
+    p.w = W;
+    p.ut = -omega_ * dir_ * Uth;
+    p.wt = -omega_ * Wth;
+    p.ux = k_ * Uth;
+    p.uz = kdir_ * Wth;
+    p.wx = kdir_ * Wth;
+    p.wz = -k_ * Uth;
+    p.p_dyn = p_lin_ * ch * c1;
+    return p;
+  }
   double cs[6], sn[6];
   cs[1] = c1;
   sn[1] = s1;

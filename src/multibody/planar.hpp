@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "core/fast_math.hpp"
+
 namespace wavecat {
 
 using Vec2 = Eigen::Vector2d;
@@ -18,7 +20,7 @@ using Mat3 = Eigen::Matrix3d;
 struct Rot2 {
   double c = 1, s = 0;
   Rot2() = default;  ///< identity
-  explicit Rot2(double theta) : c(std::cos(theta)), s(std::sin(theta)) {}
+  explicit Rot2(double theta) { fast_sincos(theta, s, c); }
   Rot2(double c_, double s_) : c(c_), s(s_) {}
   /// R r: body vector to earth. Vectors are (x, z) stored as [0], [1].
   Vec2 apply(const Vec2& r) const { return {c * r[0] + s * r[1], -s * r[0] + c * r[1]}; }

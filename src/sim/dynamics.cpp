@@ -83,26 +83,11 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double hull_fx = 0.0;     // hydrodynamic x-force on the hull (without the surge added mass)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
-  // Flow at every strip's sampling point, in one sweep along the (straight) keel line. The buffer
-  // is left uninitialised on purpose: flow_line writes the n_strips entries that are read, and
-  // zeroing all kMaxStrips FlowPoints cost ~8 % of a right-hand side.
-  union StripFlow {
-    FlowPoint f[kMaxStrips];
-    StripFlow() {}
-  } strip_buf;
-  FlowPoint* const strip_flow = strip_buf.f;
-  if (waves) {
-    const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
-    const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
-    m.wave.flow_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
-                     strip_flow);
-  }
-  for (int i = 0; i < m.n_strips; ++i) {
+  // One strip's forces and added mass, given the (ramped) wave flow at its sampling point.
+  auto strip = [&](int i, const FlowPoint& fl) {
     const HullStrip& st = m.strips[i];
     const PointKinematics pk = point_kinematics(qh, vh, Rh, st.r);
     const double z_keel = pk.p[1];
-    FlowPoint fl;
-    if (waves) fl = scale_flow(strip_flow[i], ramp);
     // Hydrostatics + Froude-Krylov, nonlinear in the relative immersion: the section is immersed
     // to the dynamic-pressure head at its mean depth (Smith effect included through the decay).
     const double h = fl.p_dyn / (rho * g) - z_keel;
@@ -127,6 +112,16 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     a_zz += a33;
     a_zt += a33 * pk.dp_dtheta[1];
     a_tt += a33 * pk.dp_dtheta[1] * pk.dp_dtheta[1];
+  };
+  if (waves) {
+    // Flow at every strip's sampling point, in one sweep along the (straight) keel line.
+    const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
+    const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
+    m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
+                      [&](int i, const FlowPoint& fl) { strip(i, scale_flow(fl, ramp)); });
+  } else {
+    const FlowPoint calm;
+    for (int i = 0; i < m.n_strips; ++i) strip(i, calm);
   }
   M[0](1, 1) += a_zz;
   M[0](1, 2) += a_zt;

@@ -294,50 +294,11 @@ FlowPoint RegularWave::flow(double x, double z, double t) const {
 
 void RegularWave::flow_line(double x0, double z0, double dx, double dz, int n, double t,
                             FlowPoint* out) const {
-  if (n <= 0) return;
-  const double th0 = kdir_ * x0 - phase0_ - omega_ * t, dth = kdir_ * dx;
-  double c = std::cos(th0), s = std::sin(th0);
-  const double dc = std::cos(dth), ds = std::sin(dth);
-  double E = std::exp(k_ * z0);
-  const double dE = std::exp(k_ * dz);
-  for (int i = 0; i < n; ++i) {
-    out[i] = flow_at(c, s, z0 + i * dz, E);
-    const double cn = c * dc - s * ds;
-    s = s * dc + c * ds;
-    c = cn;
-    E *= dE;
-  }
+  sweep_line(x0, z0, dx, dz, n, t, [out](int i, const FlowPoint& p) { out[i] = p; });
 }
 
 FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclamped) const {
-  if (nharm_ == 1) {
-    // Airy: the j = 1 term of the general case below, written out (same operations, same
-    // result; without the harmonic bookkeeping it is half the cost, and the hull strips call
-    // this 24 times per right-hand side).
-    const double eta = eta_amp_[1] * c1;
-    double E = E_unclamped;
-    if (z > eta || z < -spec_.depth || E <= 0.0) {
-      if (z > eta) z = eta;
-      if (z < -spec_.depth) z = -spec_.depth;
-      E = std::exp(k_ * z);
-    }
-    const double F = deep_ ? 0.0 : q_ / E;
-    const double ch = (E + F) * den_[1], sh = (E - F) * den_[1];
-    const double va = vel_amp_[1], ja = jvel_amp_[1];
-    const double U = va * ch * c1, W = va * sh * s1;
-    const double Uth = -(ja * ch * s1), Wth = ja * sh * c1;
-    FlowPoint p;
-    p.u = dir_ * U;
-    p.w = W;
-    p.ut = -omega_ * dir_ * Uth;
-    p.wt = -omega_ * Wth;
-    p.ux = k_ * Uth;
-    p.uz = kdir_ * Wth;
-    p.wx = kdir_ * Wth;
-    p.wz = -k_ * Uth;
-    p.p_dyn = p_lin_ * ch * c1;
-    return p;
-  }
+  if (nharm_ == 1) return airy_at(c1, s1, z, E_unclamped);
   double cs[6], sn[6];
   cs[1] = c1;
   sn[1] = s1;

@@ -1,4 +1,7 @@
 #pragma once
+#include <cmath>
+
+#include "core/fast_math.hpp"
 // Regular (monochromatic) progressive water waves: linear Airy and Fenton's 5th-order Stokes.
 //
 // Frame and sign conventions (shared by the whole project):
@@ -63,8 +66,56 @@ class RegularWave {
   /// Same values as n calls of flow() (to round-off), but the phase and depth factors advance by
   /// recurrence: one sin/cos and one exp for the whole line (the hull strips use this).
   void flow_line(double x0, double z0, double dx, double dz, int n, double t, FlowPoint* out) const;
+  /// The same n points as flow_line, handed to f(i, const FlowPoint&) in order instead of being
+  /// stored: defined here so that f is inlined and the fields it does not read are never computed
+  /// (the hull strips read 6 of the 9). Same values as flow_line.
+  template <class F>
+  void sweep_line(double x0, double z0, double dx, double dz, int n, double t, F&& f) const {
+    if (n <= 0) return;
+    const double th0 = kdir_ * x0 - phase0_ - omega_ * t, dth = kdir_ * dx;
+    double c, s, dc, ds;
+    fast_sincos(th0, s, c);
+    fast_sincos(dth, ds, dc);
+    double E = std::exp(k_ * z0);
+    const double dE = std::exp(k_ * dz);
+    for (int i = 0; i < n; ++i) {
+      const double z = z0 + i * dz;
+      f(i, nharm_ == 1 ? airy_at(c, s, z, E) : flow_at(c, s, z, E));
+      const double cn = c * dc - s * ds;
+      s = s * dc + c * ds;
+      c = cn;
+      E *= dE;
+    }
+  }
 
  private:
+  /// Airy (nharm_ == 1) case of flow_at: its j = 1 term written out (same operations, same
+  /// result, without the harmonic bookkeeping).
+  FlowPoint airy_at(double c1, double s1, double z, double E_unclamped) const {
+    const double eta = eta_amp_[1] * c1;
+    double E = E_unclamped;
+    if (z > eta || z < -spec_.depth || E <= 0.0) {
+      if (z > eta) z = eta;
+      if (z < -spec_.depth) z = -spec_.depth;
+      E = std::exp(k_ * z);
+    }
+    const double F = deep_ ? 0.0 : q_ / E;
+    const double ch = (E + F) * den_[1], sh = (E - F) * den_[1];
+    const double va = vel_amp_[1], ja = jvel_amp_[1];
+    const double U = va * ch * c1, W = va * sh * s1;
+    const double Uth = -(ja * ch * s1), Wth = ja * sh * c1;
+    FlowPoint p;
+    p.u = dir_ * U;
+    p.w = W;
+    p.ut = -omega_ * dir_ * Uth;
+    p.wt = -omega_ * Wth;
+    p.ux = k_ * Uth;
+    p.uz = kdir_ * Wth;
+    p.wx = kdir_ * Wth;
+    p.wz = -k_ * Uth;
+    p.p_dyn = p_lin_ * ch * c1;
+    return p;
+  }
   /// Kinematics from the fundamental phase (cos, sin) at depth z; E_unclamped = exp(k z) when
   /// known (z inside the fluid), or <= 0 to have it computed.
   FlowPoint flow_at(double c1, double s1, double z, double E_unclamped) const;

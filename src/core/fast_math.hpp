@@ -1,0 +1,49 @@
+#pragma once
+// sin and cos of one argument together, inline, for the right-hand side's hot paths (body
+// rotations, wave phases): glibc's sincos cost ~175 instructions per call there and a forecast
+// makes ~11 calls per right-hand side. Accuracy: absolute error <= 2.3e-16 against
+// std::sin/std::cos for |x| <= 1e5 rad (tests/test_fast_math.cpp); larger arguments (wave
+// phases of very long runs) go to std::sin/std::cos, where the exact n P1, n P2 products of the
+// reduction would no longer hold.
+#include <cmath>
+
+namespace wavecat {
+
+/// s = sin(x), c = cos(x). Cody-Waite reduction by pi/2 with a three-part constant, then Taylor
+/// polynomials on [-pi/4, pi/4] (sin to x^17, cos to x^18: truncation < 5e-17).
+inline void fast_sincos(double x, double& s, double& c) {
+  if (!(std::abs(x) <= 1e5)) {  // also NaN
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  constexpr double kTwoOverPi = 0.63661977236758134308;
+  // pi/2 = P1 + P2 + P3 (fdlibm's pio2_1, pio2_2, pio2_2t: P1 and P2 have 33 significant bits,
+  // so n P1 and n P2 are exact for |n| < 2^20).
+  constexpr double P1 = 1.57079632673412561417e+00;
+  constexpr double P2 = 6.07710050630396597660e-11;
+  constexpr double P3 = 2.02226624879595063154e-21;
+  // Round to the nearest integer by the 1.5 * 2^52 shift (no libm call, no SSE4.1 needed).
+  constexpr double kShift = 6755399441055744.0;
+  const double n = (x * kTwoOverPi + kShift) - kShift;
+  const double r = ((x - n * P1) - n * P2) - n * P3;
+  const double r2 = r * r;
+  const double sr =
+      r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
+      r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0 +
+      r2 * (1.0 / 355687428096000.0))))))));
+  const double cr =
+      1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+      r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 +
+      r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+  // Quadrant: x = n pi/2 + r.
+  const long q = static_cast<long>(n) & 3;
+  switch (q) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
+}
+
+}  // namespace wavecat

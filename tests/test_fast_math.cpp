@@ -1,0 +1,60 @@
+// fast_sincos (src/core/fast_math.hpp) replaces std::sin/std::cos in the body rotations and the
+// wave phases; it must agree with them to round-off over every argument the simulator produces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/fast_math.hpp"
+
+namespace {
+
+double worst_error(double range, int samples, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-range, range);
+  double worst = 0.0;
+  for (int i = 0; i < samples; ++i) {
+    const double x = u(gen);
+    double s, c;
+    wavecat::fast_sincos(x, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  return worst;
+}
+
+}  // namespace
+
+// Absolute error against libm: one or two ulp of 1 (2.2e-16 measured) from body angles
+// (|x| < 1) to wave phases omega t of a 1e4 s run; a wrong reduction constant or a missing
+// polynomial term shows up as 1e-12 or worse.
+TEST(FastMath, SinCosAgreeWithLibmToRoundOff) {
+  EXPECT_LE(worst_error(1.0, 200000, 1), 2.3e-16);
+  EXPECT_LE(worst_error(100.0, 200000, 2), 2.3e-16);
+  EXPECT_LE(worst_error(1e5, 200000, 3), 4.5e-16);
+}
+
+// Quadrant boundaries and exact values.
+TEST(FastMath, SinCosAtQuadrantBoundaries) {
+  for (int k = -8; k <= 8; ++k) {
+    const double x = k * M_PI / 2;
+    double s, c;
+    wavecat::fast_sincos(x, s, c);
+    EXPECT_NEAR(s, std::sin(x), 2.3e-16) << k;
+    EXPECT_NEAR(c, std::cos(x), 2.3e-16) << k;
+  }
+  double s, c;
+  wavecat::fast_sincos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+}
+
+// Beyond the fast range and for NaN the libm values are returned (no silent garbage).
+TEST(FastMath, LargeAndNonFiniteArgumentsFallBackToLibm) {
+  double s, c;
+  wavecat::fast_sincos(3.0e7, s, c);
+  EXPECT_EQ(s, std::sin(3.0e7));
+  EXPECT_EQ(c, std::cos(3.0e7));
+  wavecat::fast_sincos(std::numeric_limits<double>::quiet_NaN(), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}

@@ -9,7 +9,7 @@ namespace {
 // The classical Wigley hull, L = 1 scaled to 4 m: B/L = 0.1, T/L = 0.0625, S/L^2 = 0.1487.
 const wavecat::WaveResistanceTable& wigley() {
   const double L = 4.0;
-  return wavecat::michell_table(L, 0.1 * L, 0.0625 * L, 2.0, 2.0, 0.1487 * L * L, 9.81);
+  return *wavecat::michell_table(L, 0.1 * L, 0.0625 * L, 2.0, 2.0, 0.1487 * L * L, 9.81);
 }
 double cw(double Fn) {
   const double L = 4.0, U = Fn * std::sqrt(9.81 * L);
@@ -33,4 +33,17 @@ TEST(MichellWaveResistance, NonFiniteOrHugeSpeedsDoNotIndexOutOfTheTable) {
   EXPECT_TRUE(std::isnan(wigley().resistance(std::nan(""), 1000.0)));
   EXPECT_TRUE(std::isfinite(wigley().resistance(1e12, 1000.0)));
   EXPECT_LT(wigley().resistance(-3.0, 1000.0), 0.0);  // opposes a backward motion too
+}
+
+// The process-wide cache is bounded (256 tables, cleared when full); a table a model holds stays
+// valid after its cache entry is gone (an optimiser varying the hull builds one per design).
+TEST(WaveResistance, CachedTablesOutliveCacheEviction) {
+  const auto held = wavecat::michell_table(4.0, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+  const double before = held->resistance(1.0, 1000.0);
+  for (int i = 1; i <= 260; ++i)  // distinct keys: more than the cache holds
+    (void)wavecat::michell_table(4.0 + 1e-3 * i, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+  EXPECT_EQ(held->resistance(1.0, 1000.0), before);
+  // A fresh lookup after eviction rebuilds an identical table.
+  const auto again = wavecat::michell_table(4.0, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+  EXPECT_EQ(again->resistance(1.0, 1000.0), before);
 }

@@ -97,17 +97,19 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
 
 }  // namespace
 
-const WaveResistanceTable& michell_table(double L, double B, double T, double p, double n,
-                                         double S, double g) {
+std::shared_ptr<const WaveResistanceTable> michell_table(double L, double B, double T, double p,
+                                                         double n, double S, double g) {
   using Key = std::tuple<double, double, double, double, double, double, double>;
   static std::mutex mu;
-  static std::map<Key, std::unique_ptr<WaveResistanceTable>> cache;
+  static std::map<Key, std::shared_ptr<const WaveResistanceTable>> cache;
   const Key key{L, B, T, p, n, S, g};
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(key);
-  if (it == cache.end())
-    it = cache.emplace(key, std::make_unique<WaveResistanceTable>(build(L, B, T, p, n, S, g))).first;
-  return *it->second;
+  if (it != cache.end()) return it->second;
+  if (cache.size() >= 256) cache.clear();  // live models keep their own tables
+  auto t = std::make_shared<const WaveResistanceTable>(build(L, B, T, p, n, S, g));
+  cache.emplace(key, t);
+  return t;
 }
 
 }  // namespace wavecat

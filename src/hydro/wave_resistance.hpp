@@ -6,6 +6,7 @@
 // with Y(x, z) the half-breadth of the generalised Wigley hull of hull.hpp. The hull form is
 // separable, so the double integral is a product of two single ones. Tabulated once per hull
 // geometry (cached) as C_W(U) = R_W / (1/2 rho U^2 S) and interpolated.
+#include <memory>
 #include <vector>
 
 namespace wavecat {
@@ -19,8 +20,10 @@ struct WaveResistanceTable {
 };
 
 /// Builds (or returns from a process-wide cache) the table for a demihull of length L, beam B,
-/// draft T, waterline exponent p and section exponent n, with wetted surface S (m^2).
-const WaveResistanceTable& michell_table(double L, double B, double T, double p, double n,
-                                         double S, double g);
+/// draft T, waterline exponent p and section exponent n, with wetted surface S (m^2). The cache
+/// holds at most 256 tables (an optimiser varying the hull would otherwise grow it without
+/// bound); it is cleared when full, and models keep their own tables alive through the pointer.
+std::shared_ptr<const WaveResistanceTable> michell_table(double L, double B, double T, double p,
+                                                         double n, double S, double g);
 
 }  // namespace wavecat

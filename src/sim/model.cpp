@@ -100,7 +100,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     m.displacement_volume += s.area0 * s.dx;
   }
   m.hull_surge_added_mass = c.hull_surge_added_mass * rho * m.displacement_volume;
-  m.wave_resistance = &michell_table(L, h.beam, h.design_draft, h.waterline_exponent,
+  m.wave_resistance = michell_table(L, h.beam, h.design_draft, h.waterline_exponent,
                                      h.section_exponent, 0.5 * m.wetted_surface, m.env.g);
   // Bow bluntness B_f = (1/B) int sin^2(beta) dy over the entrance, both sides (Fujii-Takahashi).
   {

@@ -70,7 +70,8 @@ struct Model {
   std::array<HullStrip, kMaxStrips> strips{};
   double strip_zc_offset = 0;     ///< flow sampling point above the keel, m (mean section depth)
   double wetted_surface = 0;      ///< both demihulls at rest, m^2
-  const WaveResistanceTable* wave_resistance = nullptr;  ///< Michell table of one demihull (cached)
+  /// Michell table of one demihull (shared with the process-wide cache).
+  std::shared_ptr<const WaveResistanceTable> wave_resistance;
   double displacement_volume = 0; ///< hulls at rest, m^3
   double bluntness = 0;           ///< Fujii-Takahashi bluntness coefficient B_f of the bow, -
   double reflection_draft_factor = 0; ///< Fujii-Takahashi alpha_d(kT) = pi^2 I1^2 / (pi^2 I1^2 + K1^2), -

@@ -1,7 +1,10 @@
 // Speed benchmarks (Google Benchmark): one forecast to steady state with the bundled vessel and
-// defaults, one 80 s simulate from rest, and one right-hand-side evaluation. Run with tools/bench.
+// defaults, one 80 s simulate from rest, one right-hand-side evaluation, and the 1,000-case
+// design sweep of issue #4 on 2 threads (~8 s per run; tools/bench --benchmark_filter=Sweep runs
+// it alone). Run with tools/bench.
 #include <benchmark/benchmark.h>
 
+#include "design/sweep.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/vessel_io.hpp"
@@ -59,6 +62,37 @@ void BM_RightHandSide(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RightHandSide)->Unit(benchmark::kMicrosecond);
+
+// The sweep the README quotes: 10 bow-foil positions x 10 wave heights (0.05-0.5 m) x 10
+// wavelengths (4-13 m), full forecasts to steady state, 2 worker threads (this machine's cores).
+// Real (wall) time is what a user waits for; counters give the diverged cases.
+void BM_Sweep1000Cases2Threads(benchmark::State& state) {
+  wavecat::SweepSpec spec;
+  spec.base = default_case();
+  spec.parameters.push_back(wavecat::parse_vary("foil1.x=0.3:1.2:0.1"));
+  spec.wave_heights = wavecat::parse_value_list("0.05:0.5:0.05", "--wave-height");
+  spec.wavelengths = wavecat::parse_value_list("4:13:1", "--wavelength");
+  const std::vector<wavecat::SweepCase> cases = wavecat::expand_cases(spec);
+  long ok = 0, diverged = 0;
+  for (auto _ : state) {
+    ok = diverged = 0;
+    wavecat::SweepRunOptions opt;
+    opt.threads = 2;
+    opt.on_row = [&](const wavecat::SweepCase&, const wavecat::CaseOutcome& o) {
+      (o.status == wavecat::CaseStatus::Ok ? ok : diverged) += 1;
+    };
+    wavecat::run_sweep(spec, cases, opt);
+  }
+  state.counters["cases"] = static_cast<double>(cases.size());
+  state.counters["ok"] = static_cast<double>(ok);
+  state.counters["not_ok"] = static_cast<double>(diverged);
+}
+BENCHMARK(BM_Sweep1000Cases2Threads)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->UseRealTime()
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 

@@ -81,8 +81,19 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   const double damp_pre = cf.hull_radiation_damping * rho * g * g * 4.0 * damp_exp * damp_exp /
                           (w2 * omega_e);
   double hull_fx = 0.0;     // hydrodynamic x-force on the hull (without the surge added mass)
+  double hull_fk_x = 0.0;   // its Froude-Krylov part
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
+  // du/dt at each strip's instantaneous x and depth at rest, for the Froude-Krylov surge force
+  // (ModelSwitches::froude_krylov_surge_at_rest_depth; the buffer is written before it is read).
+  const bool fk_rest = waves && m.switches.froude_krylov_surge_at_rest_depth;
+  double fk_ut[kMaxStrips];
+  if (fk_rest) {
+    const double x0 = qh[0] + Rh.apply(m.strips[0].r)[0];
+    const double dx = Rh.apply(m.strips[1].r - m.strips[0].r)[0];
+    m.wave.sweep_line(x0, m.fk_sampling_z0, dx, m.fk_sampling_dz, m.n_strips, t,
+                      [&](int i, const FlowPoint& f) { fk_ut[i] = f.ut; });
+  }
   // One strip's forces and added mass, given the (ramped) wave flow at its sampling point.
   auto strip = [&](int i, const FlowPoint& fl) {
     const HullStrip& st = m.strips[i];
@@ -103,10 +114,12 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     Fz -= b33 * wr;
     Fz -= 0.5 * rho * cf.hull_viscous_heave * st.bwl0 * std::abs(wr) * wr * st.dx;
     gb_integral += b33 * wr * wr;
-    // Froude-Krylov surge force of the still-water sectional area: zero mean by construction
-    // (see README: mean wave forces come from the added-resistance terms instead).
-    const double Fx = rho * st.area0 * st.dx * fl.ut;
+    // Froude-Krylov surge force of the still-water sectional area, sampled at the strip's depth
+    // at rest: zero mean (see README: mean wave forces come from the added-resistance terms).
+    const double ut = fk_rest ? ramp * fk_ut[i] : fl.ut;
+    const double Fx = rho * st.area0 * st.dx * ut;
     hull_fx += Fx;
+    hull_fk_x += Fx;
     fh += generalized_force(Vec2(Fx, Fz), pk.dp_dtheta);
     // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
     a_zz += a33;
@@ -292,6 +305,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
       out->alpha[i] = alpha_out[i];
     }
     out->hull_resistance = -(hull_fx - m.hull_surge_added_mass * qdd[0]);
+    out->hull_froude_krylov_x = hull_fk_x;
     out->eta_cg = waves ? ramp * m.wave.elevation(qh[0], t) : 0.0;
     out->encounter_omega = omega_e;
   }

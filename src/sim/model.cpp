@@ -169,6 +169,9 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   m.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
   solve_equilibrium(m);
   m.switches.tow_speed = tow;
+  const Rot2 R0(m.rest_theta);
+  m.fk_sampling_z0 = m.rest_z + R0.apply(m.strips[0].r)[1] + m.strip_zc_offset;
+  m.fk_sampling_dz = R0.apply(m.strips[1].r - m.strips[0].r)[1];
   return m;
 }
 

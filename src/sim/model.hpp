@@ -25,6 +25,15 @@ struct Environment {
 struct ModelSwitches {
   bool foil_circulatory = true;   ///< lift, drag and moment from the polar (off: added mass only)
   bool hull_resistance = true;    ///< calm-water friction and added resistance
+  /// The hull's Froude-Krylov surge force rho A0 du/dt samples the wave at each strip's
+  /// instantaneous x but at its depth at rest. The force is linear (still-water area), and the
+  /// mean wave forces come from the added-resistance terms, so it must carry no mean. Sampled at
+  /// the heaving and pitching points instead (false), the product of the first-order vertical
+  /// motion with the depth decay of du/dt gave a mean forward force of 4-6 N at 0.25 m / 8 m
+  /// (towed or free, 17 % of the resistance), which no physics of the model accounts for. What
+  /// is left (0.2-0.9 N measured) is the correlation of the strips' x-motion (surge, pitch) with
+  /// du/dt; sampling in the rest attitude as well left -0.9 N instead of +0.4 N (towed 0.4 m/s).
+  bool froude_krylov_surge_at_rest_depth = true;
   /// Towing-tank mode: when finite, a stiff surge damper (carriage) holds the hull's surge
   /// velocity at this value, m/s, so the mean thrust and resistance at a given speed can be read
   /// off (the thrust/resistance-curve method of the paper's ref. [11]). NaN: self-propelled.
@@ -69,6 +78,10 @@ struct Model {
   int n_strips = 0;
   std::array<HullStrip, kMaxStrips> strips{};
   double strip_zc_offset = 0;     ///< flow sampling point above the keel, m (mean section depth)
+  /// Earth z of the first strip's flow sampling point at rest and its step to the next strip, m:
+  /// the depths at which the Froude-Krylov surge force samples the wave (see
+  /// ModelSwitches::froude_krylov_surge_at_rest_depth).
+  double fk_sampling_z0 = 0, fk_sampling_dz = 0;
   double wetted_surface = 0;      ///< both demihulls at rest, m^2
   /// Michell table of one demihull (shared with the process-wide cache).
   std::shared_ptr<const WaveResistanceTable> wave_resistance;

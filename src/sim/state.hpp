@@ -27,6 +27,7 @@ struct State {
 struct Outputs {
   double thrust[2] = {0, 0};      ///< total hydrodynamic x-force on each foil pair, N (+ forward)
   double hull_resistance = 0;     ///< minus the hydrodynamic x-force on the hull, N (+ aft)
+  double hull_froude_krylov_x = 0;  ///< the Froude-Krylov part of the hull's x-force, N (+ fwd)
   double hinge_force[2][2] = {};  ///< force of the hull on each foil pair (x, z), N
   double phi[2] = {0, 0};         ///< hinge angles, rad (+ = foil nose down relative to hull)
   double alpha[2] = {0, 0};       ///< foil angle of attack at 3/4 chord, rad

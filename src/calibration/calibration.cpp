@@ -141,9 +141,20 @@ CellOutput evaluate_cell(const Vessel& v, const Coefficients& c, double wave_hei
     o.velocity = cur.u;
     o.thrust_steady = cur.T;
     o.resistance_steady = cur.R;
-    // The CFD's force window, wave periods 5-12 from rest (EvalOptions::force_window).
+    // The CFD's force window, wave periods 5-12 from rest (EvalOptions::force_window), trimmed
+    // to the whole encounter periods inside it: the hull's Froude-Krylov surge force swings by
+    // +-200 N within a period, and a fractional period left in a 7-period mean shifted R_hull
+    // by several newtons.
     const double tau = m.wave.period();
-    const WindowMean su = window_mean(samples, 5.0 * tau, 12.0 * tau, &Sample::t);
+    auto psi_at = [&](double t) {  // encounter phase at time t (samples are in time order)
+      std::size_t j = 0;
+      while (j + 1 < samples.size() && samples[j + 1].t < t) ++j;
+      return samples[j].psi;
+    };
+    const double two_pi = 2.0 * M_PI;
+    const double psi_a = two_pi * std::ceil(psi_at(5.0 * tau) / two_pi);
+    const double psi_b = two_pi * std::floor(psi_at(12.0 * tau) / two_pi);
+    const WindowMean su = psi_b > psi_a ? window_mean(samples, psi_a, psi_b) : WindowMean{};
     if (su.ok) {
       o.thrust_startup = su.T;
       o.resistance_startup = su.R;

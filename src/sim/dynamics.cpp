@@ -84,18 +84,12 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double hull_fk_x = 0.0;   // its Froude-Krylov part
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
-  // du/dt at each strip's instantaneous x and depth at rest, for the Froude-Krylov surge force
-  // (ModelSwitches::froude_krylov_surge_at_rest_depth; the buffer is written before it is read).
-  const bool fk_rest = waves && m.switches.froude_krylov_surge_at_rest_depth;
-  double fk_ut[kMaxStrips];
-  if (fk_rest) {
-    const double x0 = qh[0] + Rh.apply(m.strips[0].r)[0];
-    const double dx = Rh.apply(m.strips[1].r - m.strips[0].r)[0];
-    m.wave.sweep_line(x0, m.fk_sampling_z0, dx, m.fk_sampling_dz, m.n_strips, t,
-                      [&](int i, const FlowPoint& f) { fk_ut[i] = f.ut; });
-  }
-  // One strip's forces and added mass, given the (ramped) wave flow at its sampling point.
-  auto strip = [&](int i, const FlowPoint& fl) {
+  // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth at
+  // rest (ModelSwitches::froude_krylov_surge_at_rest_depth).
+  const bool fk_rest = m.switches.froude_krylov_surge_at_rest_depth;
+  // One strip's forces and added mass, given the (ramped) wave flow at its sampling point and
+  // the (ramped) du/dt for its Froude-Krylov surge force.
+  auto strip = [&](int i, const FlowPoint& fl, double ut) {
     const HullStrip& st = m.strips[i];
     const PointKinematics pk = point_kinematics(qh, vh, Rh, st.r);
     const double z_keel = pk.p[1];
@@ -114,9 +108,8 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     Fz -= b33 * wr;
     Fz -= 0.5 * rho * cf.hull_viscous_heave * st.bwl0 * std::abs(wr) * wr * st.dx;
     gb_integral += b33 * wr * wr;
-    // Froude-Krylov surge force of the still-water sectional area, sampled at the strip's depth
-    // at rest: zero mean (see README: mean wave forces come from the added-resistance terms).
-    const double ut = fk_rest ? ramp * fk_ut[i] : fl.ut;
+    // Froude-Krylov surge force of the still-water sectional area, sampled (ut) at the strip's
+    // depth at rest: ~zero mean (README: mean wave forces come from the added-resistance terms).
     const double Fx = rho * st.area0 * st.dx * ut;
     hull_fx += Fx;
     hull_fk_x += Fx;
@@ -130,11 +123,22 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     // Flow at every strip's sampling point, in one sweep along the (straight) keel line.
     const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
     const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
-    m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
-                      [&](int i, const FlowPoint& fl) { strip(i, scale_flow(fl, ramp)); });
+    if (fk_rest) {
+      m.wave.sweep_two_depths(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
+                              m.fk_sampling_dz, m.n_strips, t,
+                              [&](int i, const FlowPoint& fl, const FlowPoint& at_rest) {
+                                strip(i, scale_flow(fl, ramp), ramp * at_rest.ut);
+                              });
+    } else {
+      m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
+                        [&](int i, const FlowPoint& fl) {
+                          const FlowPoint f = scale_flow(fl, ramp);
+                          strip(i, f, f.ut);
+                        });
+    }
   } else {
     const FlowPoint calm;
-    for (int i = 0; i < m.n_strips; ++i) strip(i, calm);
+    for (int i = 0; i < m.n_strips; ++i) strip(i, calm, 0.0);
   }
   M[0](1, 1) += a_zz;
   M[0](1, 2) += a_zt;

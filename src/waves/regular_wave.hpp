@@ -87,6 +87,30 @@ class RegularWave {
       E *= dE;
     }
   }
+  /// Two lines of points at the same x positions (x0 + i dx) and different depths (za0 + i dza,
+  /// zb0 + i dzb), handed to f(i, const FlowPoint& at_a, const FlowPoint& at_b): one phase
+  /// recurrence for both (the hull strips' sampling points and their depths at rest).
+  template <class F>
+  void sweep_two_depths(double x0, double dx, double za0, double dza, double zb0, double dzb, int n,
+                        double t, F&& f) const {
+    if (n <= 0) return;
+    const double th0 = kdir_ * x0 - phase0_ - omega_ * t, dth = kdir_ * dx;
+    double c, s, dc, ds;
+    fast_sincos(th0, s, c);
+    fast_sincos(dth, ds, dc);
+    double Ea = std::exp(k_ * za0), Eb = std::exp(k_ * zb0);
+    const double dEa = std::exp(k_ * dza), dEb = std::exp(k_ * dzb);
+    for (int i = 0; i < n; ++i) {
+      const double za = za0 + i * dza, zb = zb0 + i * dzb;
+      if (nharm_ == 1) f(i, airy_at(c, s, za, Ea), airy_at(c, s, zb, Eb));
+      else f(i, flow_at(c, s, za, Ea), flow_at(c, s, zb, Eb));
+      const double cn = c * dc - s * ds;
+      s = s * dc + c * ds;
+      c = cn;
+      Ea *= dEa;
+      Eb *= dEb;
+    }
+  }
 
  private:
   /// Airy (nharm_ == 1) case of flow_at: its j = 1 term written out (same operations, same

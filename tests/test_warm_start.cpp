@@ -25,10 +25,11 @@ wavecat::CaseSpec grid_case(double H, double L) {
 
 }  // namespace
 
-// Tolerance: branches differ by tens of per cent (0.46 / 0.64 m/s at 0.20 m / 8 m, 0.63 / 0.89
-// at 0.25 m / 6 m, measured); within a branch the speed keeps a slow wander (up to ~2 % between
-// averaging windows in the 0.15 m / 10 m and 0.25 m / 10 m cells, ~0.2 % elsewhere, measured),
-// so 2.5 % separates "same steady state" from "another branch" with margin on both sides.
+// Tolerance: other stable states differ by 5 % to tens of per cent (measured: 0.231 / 0.242 m/s
+// at 0.15 m / 8 m with the shipped fit and a 1.5x start-up; with the previous fit 0.46 / 0.64 m/s
+// at 0.20 m / 8 m and 0.63 / 0.89 at 0.25 m / 6 m); within a state the speed keeps a slow wander
+// or creep (up to ~2 % between averaging windows, 1.8 % at 0.30 m / 6 m, ~0.2 % elsewhere,
+// measured), so 2.5 % separates "same steady state" from "another state".
 TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
   int close = 0;
   for (double H : {0.15, 0.20, 0.25, 0.30}) {

@@ -345,3 +345,20 @@ TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
   EXPECT_GT(fine.velocity_mean, 0.05);
   EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.05);
 }
+
+// The reported hull resistance is the sum of its parts: friction + wave making + added
+// resistance in waves - the Froude-Krylov surge force + the surge added-mass reaction, whose mean
+// vanishes at a steady speed. Checked on the steady window of the shipped model at 0.25 m / 8 m
+// (measured: 22.7 + 0.3 + 26.1 - 0.9 = 48.35 N against 48.35 N).
+TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
+  CaseSpec cs = default_case(0.25, 8.0);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  const Summary s = forecast(cs).summary;
+  ASSERT_TRUE(s.steady);
+  const double parts = s.hull_friction_mean + s.hull_wave_making_mean + s.hull_added_waves_mean -
+                       s.hull_froude_krylov_mean;
+  EXPECT_NEAR(parts, s.hull_resistance_mean, 0.01 * s.hull_resistance_mean);
+  EXPECT_GT(s.hull_friction_mean, 0.0);
+  EXPECT_GT(s.hull_added_waves_mean, 0.0);
+  EXPECT_LT(std::abs(s.hull_froude_krylov_mean), 0.05 * s.hull_resistance_mean);
+}

@@ -104,6 +104,10 @@ void print_table(const CaseSpec& cs, const ForecastResult& r) {
   row("thrust foil #2 T2", s.thrust_mean[1], "N", 2);
   row("total thrust T_S", s.thrust_total_mean, "N", 2);
   row("hull resistance R_hull", s.hull_resistance_mean, "N", 2);
+  row("  friction (ITTC-57, 1+k)", s.hull_friction_mean, "N", 2);
+  row("  wave making (Michell)", s.hull_wave_making_mean, "N", 2);
+  row("  added resistance, waves", s.hull_added_waves_mean, "N", 2);
+  row("  Froude-Krylov surge (fwd)", s.hull_froude_krylov_mean, "N", 2);
   row("heave amplitude", s.heave_amplitude, "m", 4);
   row("pitch amplitude", s.pitch_amplitude * kDeg, "deg", 2);
   row("foil #1 angle min", s.foil_angle_min[0] * kDeg, "deg", 2);

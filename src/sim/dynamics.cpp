@@ -82,6 +82,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
                           (w2 * omega_e);
   double hull_fx = 0.0;     // hydrodynamic x-force on the hull (without the surge added mass)
   double hull_fk_x = 0.0;   // its Froude-Krylov part
+  double hull_rf = 0.0, hull_rw = 0.0, hull_raw = 0.0;  // friction, wave making, added (+ aft)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
   // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth at
@@ -177,6 +178,9 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     }
     // Added resistance is a mean drift force along the wave's direction of travel.
     const double Fx = -Rf - Rw + m.wave.direction() * Raw;
+    hull_rf = Rf;
+    hull_rw = Rw;
+    hull_raw = -m.wave.direction() * Raw;
     fh[0] += Fx;
     hull_fx += Fx;
   }
@@ -310,6 +314,9 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     }
     out->hull_resistance = -(hull_fx - m.hull_surge_added_mass * qdd[0]);
     out->hull_froude_krylov_x = hull_fk_x;
+    out->hull_friction = hull_rf;
+    out->hull_wave_making = hull_rw;
+    out->hull_added_waves = hull_raw;
     out->eta_cg = waves ? ramp * m.wave.elevation(qh[0], t) : 0.0;
     out->encounter_omega = omega_e;
   }

@@ -30,12 +30,19 @@ constexpr double kStopMargin = 0.05;  ///< rad (2.9 deg)
 
 struct Sample {
   double t, u, T1, T2, R;
+  double parts[4];  ///< hull friction, wave making, added in waves, Froude-Krylov x (Outputs)
 };
+
+Sample sample_of(const State& s, const Outputs& o) {
+  return {s.t, s.qd[0], o.thrust[0], o.thrust[1], o.hull_resistance,
+          {o.hull_friction, o.hull_wave_making, o.hull_added_waves, o.hull_froude_krylov_x}};
+}
 
 /// Integrals over one encounter period (or still-water window).
 struct Window {
   double t0 = 0, t1 = 0;
   double iu = 0, iT1 = 0, iT2 = 0, iR = 0;
+  double iparts[4] = {0, 0, 0, 0};
   double zmin = 1e300, zmax = -1e300, thmin = 1e300, thmax = -1e300;
   double phimin[2] = {1e300, 1e300}, phimax[2] = {-1e300, -1e300};
   void add(const Sample& a, const Sample& b, double wa, double wb) {
@@ -47,6 +54,8 @@ struct Window {
     iT1 += 0.5 * h * (lerp(a.T1, b.T1, wa) + lerp(a.T1, b.T1, wb));
     iT2 += 0.5 * h * (lerp(a.T2, b.T2, wa) + lerp(a.T2, b.T2, wb));
     iR += 0.5 * h * (lerp(a.R, b.R, wa) + lerp(a.R, b.R, wb));
+    for (int k = 0; k < 4; ++k)
+      iparts[k] += 0.5 * h * (lerp(a.parts[k], b.parts[k], wa) + lerp(a.parts[k], b.parts[k], wb));
   }
   double length() const { return t1 - t0; }
 };
@@ -95,7 +104,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
 
   sum.constraint_residual_max = m.system.residual(s.q).cwiseAbs().maxCoeff();
   rhs(s, w.a1, w.r1, &out);
-  Sample prev{s.t, s.qd[0], out.thrust[0], out.thrust[1], out.hull_resistance};
+  Sample prev = sample_of(s, out);
   double psi_prev = phase(s);
   double next_boundary = two_pi * (std::floor(psi_prev / two_pi) + 1.0);
   std::vector<Window> periods;
@@ -213,7 +222,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (opt.observer) opt.observer(s, out);
 
     // ---- period bookkeeping (split the step at encounter-period boundaries)
-    const Sample cs{s.t, s.qd[0], out.thrust[0], out.thrust[1], out.hull_resistance};
+    const Sample cs = sample_of(s, out);
     const double psi = phase(s);
     double frac0 = 0.0;
     while (psi >= next_boundary && psi > psi_prev) {
@@ -293,6 +302,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   for (int j = first; j < last; ++j) {
     const Window& p = periods[j];
     tot.iu += p.iu; tot.iT1 += p.iT1; tot.iT2 += p.iT2; tot.iR += p.iR;
+    for (int k = 0; k < 4; ++k) tot.iparts[k] += p.iparts[k];
     tot.zmin = std::min(tot.zmin, p.zmin); tot.zmax = std::max(tot.zmax, p.zmax);
     tot.thmin = std::min(tot.thmin, p.thmin); tot.thmax = std::max(tot.thmax, p.thmax);
     for (int i = 0; i < 2; ++i) {
@@ -307,6 +317,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   sum.thrust_mean[1] = tot.iT2 / T;
   sum.thrust_total_mean = sum.thrust_mean[0] + sum.thrust_mean[1];
   sum.hull_resistance_mean = tot.iR / T;
+  sum.hull_friction_mean = tot.iparts[0] / T;
+  sum.hull_wave_making_mean = tot.iparts[1] / T;
+  sum.hull_added_waves_mean = tot.iparts[2] / T;
+  sum.hull_froude_krylov_mean = tot.iparts[3] / T;
   sum.heave_amplitude = 0.5 * (tot.zmax - tot.zmin);
   sum.pitch_amplitude = 0.5 * (tot.thmax - tot.thmin);
   for (int i = 0; i < 2; ++i) {

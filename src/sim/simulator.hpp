@@ -44,6 +44,10 @@ struct Summary {
   double thrust_mean[2] = {0, 0};    ///< T1, T2, N
   double thrust_total_mean = 0;      ///< T_S = T1 + T2, N
   double hull_resistance_mean = 0;   ///< R_hull, N
+  /// Its parts (sim/state.hpp Outputs), N: friction, wave making and added resistance in waves
+  /// (+ aft), and the Froude-Krylov surge force (+ forward, ~0 by construction).
+  double hull_friction_mean = 0, hull_wave_making_mean = 0, hull_added_waves_mean = 0,
+         hull_froude_krylov_mean = 0;
   double heave_amplitude = 0;        ///< half the heave range over the window, m
   double pitch_amplitude = 0;        ///< half the pitch range over the window, rad
   double foil_angle_min[2] = {0, 0}, foil_angle_max[2] = {0, 0};  ///< hinge angles, rad

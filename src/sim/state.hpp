@@ -27,6 +27,11 @@ struct State {
 struct Outputs {
   double thrust[2] = {0, 0};      ///< total hydrodynamic x-force on each foil pair, N (+ forward)
   double hull_resistance = 0;     ///< minus the hydrodynamic x-force on the hull, N (+ aft)
+  /// Parts of the hull resistance, N (+ aft): R_hull = friction + wave_making + added_waves
+  /// - froude_krylov_x + surge added mass x acceleration.
+  double hull_friction = 0;       ///< ITTC-1957 friction with the form factor
+  double hull_wave_making = 0;    ///< Michell calm-water wave making
+  double hull_added_waves = 0;    ///< added resistance in waves (all three terms), along -x in head seas
   double hull_froude_krylov_x = 0;  ///< the Froude-Krylov part of the hull's x-force, N (+ fwd)
   double hinge_force[2][2] = {};  ///< force of the hull on each foil pair (x, z), N
   double phi[2] = {0, 0};         ///< hinge angles, rad (+ = foil nose down relative to hull)

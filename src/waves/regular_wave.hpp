@@ -78,13 +78,17 @@ class RegularWave {
     fast_sincos(dth, ds, dc);
     double E = std::exp(k_ * z0);
     const double dE = std::exp(k_ * dz);
+    // Image term exp(-k(z + 2h)) = q / E by the inverse recurrence (no division per point).
+    double Fi = deep_ ? 0.0 : q_ / E;
+    const double dFi = deep_ ? 1.0 : 1.0 / dE;
     for (int i = 0; i < n; ++i) {
       const double z = z0 + i * dz;
-      f(i, nharm_ == 1 ? airy_at(c, s, z, E) : flow_at(c, s, z, E));
+      f(i, nharm_ == 1 ? airy_at(c, s, z, E, Fi) : flow_at(c, s, z, E));
       const double cn = c * dc - s * ds;
       s = s * dc + c * ds;
       c = cn;
       E *= dE;
+      Fi *= dFi;
     }
   }
   /// Two lines of points at the same x positions (x0 + i dx) and different depths (za0 + i dza,
@@ -100,30 +104,37 @@ class RegularWave {
     fast_sincos(dth, ds, dc);
     double Ea = std::exp(k_ * za0), Eb = std::exp(k_ * zb0);
     const double dEa = std::exp(k_ * dza), dEb = std::exp(k_ * dzb);
+    double Fa = deep_ ? 0.0 : q_ / Ea, Fb = deep_ ? 0.0 : q_ / Eb;
+    const double dFa = deep_ ? 1.0 : 1.0 / dEa, dFb = deep_ ? 1.0 : 1.0 / dEb;
     for (int i = 0; i < n; ++i) {
       const double za = za0 + i * dza, zb = zb0 + i * dzb;
-      if (nharm_ == 1) f(i, airy_at(c, s, za, Ea), airy_at(c, s, zb, Eb));
+      if (nharm_ == 1) f(i, airy_at(c, s, za, Ea, Fa), airy_at(c, s, zb, Eb, Fb));
       else f(i, flow_at(c, s, za, Ea), flow_at(c, s, zb, Eb));
       const double cn = c * dc - s * ds;
       s = s * dc + c * ds;
       c = cn;
       Ea *= dEa;
       Eb *= dEb;
+      Fa *= dFa;
+      Fb *= dFb;
     }
   }
 
  private:
-  /// Airy (nharm_ == 1) case of flow_at: its j = 1 term written out (same operations, same
-  /// result, without the harmonic bookkeeping).
-  FlowPoint airy_at(double c1, double s1, double z, double E_unclamped) const {
+  /// Airy (nharm_ == 1) case of flow_at: its j = 1 term written out (without the harmonic
+  /// bookkeeping). F_unclamped = exp(-k(z + 2h)) when known together with E_unclamped (line
+  /// sweeps keep both by recurrence), or < 0 to have it computed.
+  FlowPoint airy_at(double c1, double s1, double z, double E_unclamped,
+                    double F_unclamped = -1.0) const {
     const double eta = eta_amp_[1] * c1;
-    double E = E_unclamped;
+    double E = E_unclamped, F = F_unclamped;
     if (z > eta || z < -spec_.depth || E <= 0.0) {
       if (z > eta) z = eta;
       if (z < -spec_.depth) z = -spec_.depth;
       E = std::exp(k_ * z);
+      F = -1.0;
     }
-    const double F = deep_ ? 0.0 : q_ / E;
+    if (F < 0.0) F = deep_ ? 0.0 : q_ / E;
     const double ch = (E + F) * den_[1], sh = (E - F) * den_[1];
     const double va = vel_amp_[1], ja = jvel_amp_[1];
     const double U = va * ch * c1, W = va * sh * s1;

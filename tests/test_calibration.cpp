@@ -293,6 +293,21 @@ TEST(Calibration, BrokenConfigurationGivesFileLineColumn) {
   expect_error([&] { load_calibration_config(p); }, p + ":2:11: ", "not a model coefficient");
   write_text(p, "[model]\nform_factor = 1.0\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
   expect_error([&] { load_calibration_config(p); }, p + ": ", "both held fixed");
+  write_text(p, "[run]\nforce_window = \"cfd\"\n");
+  expect_error([&] { load_calibration_config(p); }, p + ":2:16: ", "force_window must be");
+  std::remove(p.c_str());
+}
+
+// [run] force_window selects the window T_S and R_hull are compared over (CFD start-up window
+// or the steady V_C window); the shipped declaration uses the steady one.
+TEST(Calibration, ForceWindowIsReadFromTheRunTable) {
+  const std::string p = temp_path("cfg_window.toml");
+  write_text(p, "[run]\nforce_window = \"startup\"\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
+  EXPECT_EQ(load_calibration_config(p).eval.force_window, ForceWindow::StartUp);
+  write_text(p, "[run]\nforce_window = \"steady\"\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
+  EXPECT_EQ(load_calibration_config(p).eval.force_window, ForceWindow::Steady);
+  EXPECT_EQ(load_calibration_config(default_calibration_config_path()).eval.force_window,
+            ForceWindow::Steady);
   std::remove(p.c_str());
 }
 

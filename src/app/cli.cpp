@@ -183,14 +183,17 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
     << " m, heading=" << o.heading << ", theory=" << o.theory << ", dt=" << cs.run.dt << " s\n";
   f << "t_s,x_m,u_mps,z_m,theta_deg,phi1_deg,phi2_deg,T1_N,T2_N,R_hull_N,hinge1_fx_N,hinge1_fz_N,"
-       "hinge2_fx_N,hinge2_fz_N,eta_cg_m,alpha1_deg,alpha2_deg\n";
+       "hinge2_fx_N,hinge2_fz_N,eta_cg_m,alpha1_deg,alpha2_deg,R_friction_N,R_wave_making_N,"
+       "R_added_waves_N,F_froude_krylov_x_N\n";
   f << std::setprecision(9);
   cs.run.observer = [&](const State& s, const Outputs& out) {
     f << s.t << ',' << s.q[0] << ',' << s.qd[0] << ',' << s.q[1] << ',' << s.q[2] * kDeg << ','
       << out.phi[0] * kDeg << ',' << out.phi[1] * kDeg << ',' << out.thrust[0] << ','
       << out.thrust[1] << ',' << out.hull_resistance << ',' << out.hinge_force[0][0] << ','
       << out.hinge_force[0][1] << ',' << out.hinge_force[1][0] << ',' << out.hinge_force[1][1]
-      << ',' << out.eta_cg << ',' << out.alpha[0] * kDeg << ',' << out.alpha[1] * kDeg << '\n';
+      << ',' << out.eta_cg << ',' << out.alpha[0] * kDeg << ',' << out.alpha[1] * kDeg << ','
+      << out.hull_friction << ',' << out.hull_wave_making << ',' << out.hull_added_waves << ','
+      << out.hull_froude_krylov_x << '\n';
   };
   ForecastResult r;
   try {

@@ -349,7 +349,8 @@ TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
 // The reported hull resistance is the sum of its parts: friction + wave making + added
 // resistance in waves - the Froude-Krylov surge force + the surge added-mass reaction, whose mean
 // vanishes at a steady speed. Checked on the steady window of the shipped model at 0.25 m / 8 m
-// (measured: 22.7 + 0.3 + 26.1 - 0.9 = 48.35 N against 48.35 N).
+// (measured: 22.739 + 0.343 + 26.131 - 0.862 = 48.351 N against 48.351 N; the tolerance,
+// 0.02 N, is far below the smallest part, so leaving out any of them fails).
 TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
   CaseSpec cs = default_case(0.25, 8.0);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
@@ -357,7 +358,8 @@ TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
   ASSERT_TRUE(s.steady);
   const double parts = s.hull_friction_mean + s.hull_wave_making_mean + s.hull_added_waves_mean -
                        s.hull_froude_krylov_mean;
-  EXPECT_NEAR(parts, s.hull_resistance_mean, 0.01 * s.hull_resistance_mean);
+  EXPECT_NEAR(parts, s.hull_resistance_mean, 0.02);
+  EXPECT_GT(s.hull_wave_making_mean, 0.1);
   EXPECT_GT(s.hull_friction_mean, 0.0);
   EXPECT_GT(s.hull_added_waves_mean, 0.0);
   EXPECT_LT(std::abs(s.hull_froude_krylov_mean), 0.05 * s.hull_resistance_mean);

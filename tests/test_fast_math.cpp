@@ -25,13 +25,33 @@ double worst_error(double range, int samples, unsigned seed) {
 
 }  // namespace
 
-// Absolute error against libm: one or two ulp of 1 (2.2e-16 measured) from body angles
-// (|x| < 1) to wave phases omega t of a 1e4 s run; a wrong reduction constant or a missing
-// polynomial term shows up as 1e-12 or worse.
+// Absolute error against libm: one or two ulp of 1 (1.1e-16 measured up to |x| = 100, 2.2e-16
+// up to 1e5) from body angles (|x| < 1) to wave phases omega t of a long run; a wrong quadrant,
+// a wrong P1/P2 constant or a wrong polynomial coefficient shows up as 1e-12 or worse.
 TEST(FastMath, SinCosAgreeWithLibmToRoundOff) {
   EXPECT_LE(worst_error(1.0, 200000, 1), 2.3e-16);
   EXPECT_LE(worst_error(100.0, 200000, 2), 2.3e-16);
-  EXPECT_LE(worst_error(1e5, 200000, 3), 4.5e-16);
+  EXPECT_LE(worst_error(1e5, 200000, 3), 2.3e-16);
+}
+
+// Near large multiples of pi/2 the small component is ~1e-12 and its RELATIVE error shows the
+// reduction's last part: without P3 (2e-21 per unit of n) it would be ~1e-4 at n = 63660; with
+// it, 0 measured against libm at these points.
+TEST(FastMath, ReductionKeepsRelativeAccuracyNearLargeMultiplesOfHalfPi) {
+  for (long k : {12346L, 40000L, 63660L}) {  // even: sin is the small one
+    const double x = k * M_PI / 2;
+    double s, c;
+    wavecat::fast_sincos(x, s, c);
+    ASSERT_GT(std::abs(std::sin(x)), 1e-14);
+    EXPECT_LT(std::abs(s - std::sin(x)) / std::abs(std::sin(x)), 1e-6) << k;
+  }
+  for (long k : {12345L, 40001L, 63659L}) {  // odd: cos is the small one
+    const double x = k * M_PI / 2;
+    double s, c;
+    wavecat::fast_sincos(x, s, c);
+    ASSERT_GT(std::abs(std::cos(x)), 1e-14);
+    EXPECT_LT(std::abs(c - std::cos(x)) / std::abs(std::cos(x)), 1e-6) << k;
+  }
 }
 
 // Quadrant boundaries and exact values.

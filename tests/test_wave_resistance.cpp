@@ -9,7 +9,10 @@ namespace {
 // The classical Wigley hull, L = 1 scaled to 4 m: B/L = 0.1, T/L = 0.0625, S/L^2 = 0.1487.
 const wavecat::WaveResistanceTable& wigley() {
   const double L = 4.0;
-  return *wavecat::michell_table(L, 0.1 * L, 0.0625 * L, 2.0, 2.0, 0.1487 * L * L, 9.81);
+  // Held here: the process-wide cache may evict its copy (it is bounded).
+  static const auto table =
+      wavecat::michell_table(L, 0.1 * L, 0.0625 * L, 2.0, 2.0, 0.1487 * L * L, 9.81);
+  return *table;
 }
 double cw(double Fn) {
   const double L = 4.0, U = Fn * std::sqrt(9.81 * L);
@@ -43,6 +46,7 @@ TEST(WaveResistance, CachedTablesOutliveCacheEviction) {
   for (int i = 1; i <= 260; ++i)  // distinct keys: more than the cache holds
     (void)wavecat::michell_table(4.0 + 1e-3 * i, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   EXPECT_EQ(held->resistance(1.0, 1000.0), before);
+  EXPECT_EQ(held.use_count(), 1);  // the cache dropped its copy: it is bounded
   // A fresh lookup after eviction rebuilds an identical table.
   const auto again = wavecat::michell_table(4.0, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   EXPECT_EQ(again->resistance(1.0, 1000.0), before);

@@ -146,15 +146,21 @@ CellOutput evaluate_cell(const Vessel& v, const Coefficients& c, double wave_hei
     // +-200 N within a period, and a fractional period left in a 7-period mean shifted R_hull
     // by several newtons.
     const double tau = m.wave.period();
-    auto psi_at = [&](double t) {  // encounter phase at time t (samples are in time order)
+    // Encounter phase at time t, interpolated between the samples around it (t inside the run).
+    auto psi_at = [&](double t) {
       std::size_t j = 0;
-      while (j + 1 < samples.size() && samples[j + 1].t < t) ++j;
-      return samples[j].psi;
+      while (j + 2 < samples.size() && samples[j + 1].t < t) ++j;
+      const Sample &a = samples[j], &b = samples[j + 1];
+      const double f = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+      return a.psi + f * (b.psi - a.psi);
     };
     const double two_pi = 2.0 * M_PI;
-    const double psi_a = two_pi * std::ceil(psi_at(5.0 * tau) / two_pi);
-    const double psi_b = two_pi * std::floor(psi_at(12.0 * tau) / two_pi);
-    const WindowMean su = psi_b > psi_a ? window_mean(samples, psi_a, psi_b) : WindowMean{};
+    WindowMean su;
+    if (samples.size() >= 2 && samples.back().t >= 12.0 * tau) {
+      const double psi_a = two_pi * std::ceil(psi_at(5.0 * tau) / two_pi);
+      const double psi_b = two_pi * std::floor(psi_at(12.0 * tau) / two_pi);
+      if (psi_b > psi_a) su = window_mean(samples, psi_a, psi_b);
+    }
     if (su.ok) {
       o.thrust_startup = su.T;
       o.resistance_startup = su.R;
@@ -164,6 +170,11 @@ CellOutput evaluate_cell(const Vessel& v, const Coefficients& c, double wave_hei
           std::numeric_limits<double>::quiet_NaN();
     }
     const bool startup = opt.force_window == ForceWindow::StartUp;
+    if (startup && !su.ok) {
+      o.error = "force_window = startup needs a run of at least 12 wave periods (" +
+                g6(12.0 * tau) + " s) with a whole encounter period inside wave periods 5-12";
+      return o;
+    }
     o.thrust = startup ? o.thrust_startup : o.thrust_steady;
     o.resistance = startup ? o.resistance_startup : o.resistance_steady;
     o.window_start = cur.t0;

@@ -36,7 +36,6 @@ namespace wavecat {
 // ---------------------------------------------------------------------------------------------
 // Fixed-window evaluation
 
-/// How one calibration forecast is run.
 /// Which part of the run the model's T_S and R_hull are averaged over before they are compared
 /// with the CFD's Tables 9 and 10.
 enum class ForceWindow {
@@ -50,6 +49,7 @@ enum class ForceWindow {
   StartUp,
 };
 
+/// How one calibration forecast is run.
 struct EvalOptions {
   double dt = 0.05;            ///< s
   double duration = 180.0;     ///< simulated time from rest, s (fixed)

@@ -10,7 +10,8 @@
 namespace wavecat {
 
 /// s = sin(x), c = cos(x). Cody-Waite reduction by pi/2 with a three-part constant, then Taylor
-/// polynomials on [-pi/4, pi/4] (sin to x^17, cos to x^18: truncation < 5e-17).
+/// polynomials on [-pi/4, pi/4] (sin to x^17, cos to x^18: a term more than double precision
+/// needs; truncation far below 1e-17).
 inline void fast_sincos(double x, double& s, double& c) {
   if (!(std::abs(x) <= 1e5)) {  // also NaN
     s = std::sin(x);

@@ -534,6 +534,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   num(b.build.ramp_periods);
   num(b.build.switches.foil_circulatory);
   num(b.build.switches.hull_resistance);
+  num(b.build.switches.froude_krylov_surge_at_rest_depth);
   num(b.build.env.rho);
   num(b.build.env.g);
   num(b.build.env.nu);

@@ -18,6 +18,7 @@
 #include <Eigen/LU>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "multibody/planar.hpp"
 
@@ -182,7 +183,10 @@ class HingedSystem {
     jacobian(q, qd, Cq, nullptr, &R);
     const Eigen::Matrix<double, NQ, NC> WCt = inv_mass.asDiagonal() * Cq.transpose();
     VecC x = Cq * qd;
-    if (cholesky_solve(Cq * WCt, x)) qd -= WCt * x;
+    // A singular system leaves the velocities unprojected: report it as an infinite residual so
+    // the caller's constraint check stops the run instead of carrying on silently.
+    if (!cholesky_solve(Cq * WCt, x)) return std::numeric_limits<double>::infinity();
+    qd -= WCt * x;
     return C.cwiseAbs().maxCoeff();
   }
 };

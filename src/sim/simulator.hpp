@@ -45,7 +45,8 @@ struct Summary {
   double thrust_total_mean = 0;      ///< T_S = T1 + T2, N
   double hull_resistance_mean = 0;   ///< R_hull, N
   /// Its parts (sim/state.hpp Outputs), N: friction, wave making and added resistance in waves
-  /// (+ aft), and the Froude-Krylov surge force (+ forward, ~0 by construction).
+  /// (+ aft), and the Froude-Krylov surge force (+ forward; small, 0.9 N of 48 N at 0.25 m / 8 m,
+  /// the correlation of the strips' x-motion with du/dt).
   double hull_friction_mean = 0, hull_wave_making_mean = 0, hull_added_waves_mean = 0,
          hull_froude_krylov_mean = 0;
   double heave_amplitude = 0;        ///< half the heave range over the window, m

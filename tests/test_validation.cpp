@@ -98,8 +98,8 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   EXPECT_TRUE(found);
   // What `forecast` reports at each CFD cell, next to the fixed window: every cell is there, the
   // flag follows the 2.5 % rule, and the reference cell 0.25 m / 8 m (steady well inside both
-  // runs) agrees within it. Measured: 15 of 16 cells within 1.4 %; 0.20 m / 8 m is metastable
-  // (the forecast stops on a 0.46 m/s plateau that jumps to 0.65 m/s at ~210 s).
+  // runs) agrees within it. Measured: 15 of 16 cells within 1.4 %; 0.20 m / 8 m is flagged (the
+  // forecast stops at 0.473 m/s while the boat still creeps to 0.486 m/s by 300 s).
   ASSERT_EQ(j["forecast_consistency"].size(), 16u);
   for (const auto& f : j["forecast_consistency"]) {
     ASSERT_TRUE(f["forecast_mps"].is_number()) << f.dump();
@@ -108,6 +108,18 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
     if (std::abs(f["wave_height_m"].get<double>() - 0.25) < 1e-9 && std::abs(f["wavelength_m"].get<double>() - 8) < 1e-9)
       EXPECT_LT(std::abs(d), 0.025) << f.dump();
   }
+  // T_S and R_hull over the CFD's own window (wave periods 5-12 from rest), from the same runs:
+  // one row per Table 9 cell, the boat still speeding up there (thrust above resistance, speed
+  // below its steady value), and the missing cell 0.15 m / 12 m without a reference.
+  ASSERT_EQ(j["startup_window"]["rows"].size(), 16u);
+  int missing = 0;
+  for (const auto& w : j["startup_window"]["rows"]) {
+    ASSERT_TRUE(w["thrust_model_N"].is_number()) << w.dump();
+    EXPECT_GT(w["thrust_model_N"].get<double>(), w["resistance_model_N"].get<double>()) << w.dump();
+    if (w["thrust_reference_N"].is_null()) ++missing;
+  }
+  EXPECT_EQ(missing, 1);
+  EXPECT_TRUE(j["startup_window"]["thrust_mean_abs_rel_error"].is_number());
   if (!pass) {
     // The shipped model misses the targets (see calibration/REPORT.md): with thresholds that any
     // finite result meets and no trend requirement, the same run passes and exits 0.

@@ -239,6 +239,18 @@ int run_validate(const ValidateOptions& o) {
       j["cross_validation"]["mean_abs_rel_error"] = num_or_null(r.cross_validation_mean_abs.value_or(std::nan("")));
       j["cross_validation"]["max_abs_rel_error"] = num_or_null(r.cross_validation_max_abs.value_or(std::nan("")));
     }
+    j["startup_window"]["rows"] = nlohmann::ordered_json::array();
+    for (const auto& w : r.startup_window)
+      j["startup_window"]["rows"].push_back(
+          {{"wave_height_m", w.wave_height}, {"wavelength_m", w.wavelength},
+           {"thrust_reference_N", num_or_null(w.thrust_reference)}, {"thrust_model_N", num_or_null(w.thrust_model)},
+           {"thrust_rel_error", num_or_null(w.thrust_error)},
+           {"resistance_reference_N", num_or_null(w.resistance_reference)},
+           {"resistance_model_N", num_or_null(w.resistance_model)},
+           {"resistance_rel_error", num_or_null(w.resistance_error)},
+           {"velocity_model_mps", num_or_null(w.velocity_model)}});
+    j["startup_window"]["thrust_mean_abs_rel_error"] = num_or_null(r.startup_thrust_mean_abs);
+    j["startup_window"]["resistance_mean_abs_rel_error"] = num_or_null(r.startup_resistance_mean_abs);
     j["forecast_consistency"] = nlohmann::ordered_json::array();
     for (const auto& f : r.forecast_consistency)
       j["forecast_consistency"].push_back({{"wave_height_m", f.wave_height}, {"wavelength_m", f.wavelength},

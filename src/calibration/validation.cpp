@@ -124,6 +124,32 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
                                f3(co.wavelength) + " m: " + co.error);
   for (const auto& d : sets) rep.datasets.push_back(summarise(d, ref.dataset(d), cells));
 
+  // ---- T_S and R_hull over the CFD's own window (wave periods 5-12 from rest), from the same runs
+  {
+    double sum_t = 0, sum_r = 0;
+    int n_t = 0, n_r = 0;
+    for (const auto& p : ref.cfd_thrust) {
+      const CellOutput* co = find_cell(cells, p.wave_height_m, p.wavelength_m);
+      if (!co) continue;
+      const ReferencePoint* pr = find_point(ref.cfd_resistance, p.wave_height_m, p.wavelength_m);
+      StartupWindowRow r;
+      r.wave_height = p.wave_height_m;
+      r.wavelength = p.wavelength_m;
+      r.thrust_reference = p.present() ? *p.value : std::nan("");
+      r.resistance_reference = pr && pr->present() ? *pr->value : std::nan("");
+      r.thrust_model = co->thrust_startup;
+      r.resistance_model = co->resistance_startup;
+      r.velocity_model = co->velocity_startup;
+      r.thrust_error = (r.thrust_model - r.thrust_reference) / r.thrust_reference;
+      r.resistance_error = (r.resistance_model - r.resistance_reference) / r.resistance_reference;
+      if (std::isfinite(r.thrust_error)) { sum_t += std::abs(r.thrust_error); ++n_t; }
+      if (std::isfinite(r.resistance_error)) { sum_r += std::abs(r.resistance_error); ++n_r; }
+      rep.startup_window.push_back(r);
+    }
+    rep.startup_thrust_mean_abs = n_t ? sum_t / n_t : std::nan("");
+    rep.startup_resistance_mean_abs = n_r ? sum_r / n_r : std::nan("");
+  }
+
   // ---- what `forecast` says at the same cells (warm start, steady detection, the forecast's
   // own defaults for duration and tolerance)
   if (opt.forecast_consistency) {
@@ -385,6 +411,31 @@ std::string format_validation(const ValidationReport& r) {
       std::snprintf(b, sizeof b, "  mean abs error %.1f %%, max %.1f %%\n", 100 * *r.cross_validation_mean_abs, 100 * *r.cross_validation_max_abs);
       o << b;
     }
+  }
+  if (!r.startup_window.empty()) {
+    o << "\nT_S and R_hull over the CFD's own window (wave periods 5-12 from rest, while the boat\n"
+         "speeds up; informational, see calibration/README.md \"T_S against R_hull\")\n";
+    o << "  H (m)  lambda   T_S ref (N)  model    error   R_hull ref (N)  model    error   V (m/s)\n";
+    auto ref_err = [](double ref, double err, int width) {  // "missing" where the paper has none
+      char s[64];
+      if (std::isfinite(ref)) std::snprintf(s, sizeof s, "%*.2f", width, ref);
+      else std::snprintf(s, sizeof s, "%*s", width, "missing");
+      char e[32];
+      if (std::isfinite(err)) std::snprintf(e, sizeof e, "%+7.1f%%", 100 * err);
+      else std::snprintf(e, sizeof e, "%8s", "");
+      return std::make_pair(std::string(s), std::string(e));
+    };
+    for (const auto& w : r.startup_window) {
+      const auto [tr, te] = ref_err(w.thrust_reference, w.thrust_error, 9);
+      const auto [rr, re] = ref_err(w.resistance_reference, w.resistance_error, 11);
+      std::snprintf(b, sizeof b, "  %-6.2f %-8g %s %8.2f %s   %s %8.2f %s   %6.3f\n", w.wave_height,
+                    w.wavelength, tr.c_str(), w.thrust_model, te.c_str(), rr.c_str(), w.resistance_model,
+                    re.c_str(), w.velocity_model);
+      o << b;
+    }
+    std::snprintf(b, sizeof b, "  mean abs error: T_S %.1f %%, R_hull %.1f %%\n", 100 * r.startup_thrust_mean_abs,
+                  100 * r.startup_resistance_mean_abs);
+    o << b;
   }
   if (!r.forecast_consistency.empty()) {
     int n_meta = 0;

@@ -94,6 +94,17 @@ struct ForecastConsistencyRow {
   bool metastable = false;    ///< |difference| > kMetastableTolerance
   std::string error;
 };
+/// One CFD cell's T_S and R_hull (Tables 9, 10) against the model's means over the CFD's own
+/// window, wave periods 5-12 of the run from rest (calibration.hpp ForceWindow::StartUp), where
+/// the boat is still speeding up. Informational: the fit's window is set by [run] force_window.
+struct StartupWindowRow {
+  double wave_height = 0, wavelength = 0;
+  double thrust_reference = 0, resistance_reference = 0;  ///< N; NaN where the paper has none
+  double thrust_model = 0, resistance_model = 0;          ///< N
+  double velocity_model = 0;                              ///< mean over the window, m/s
+  double thrust_error = 0, resistance_error = 0;          ///< relative; NaN without reference
+};
+
 /// 2.5 %: above the slow wander of a steady cell (~2 %), below the gap between branches.
 constexpr double kMetastableTolerance = 0.025;
 
@@ -122,6 +133,8 @@ struct ValidationReport {
   std::vector<CrossValidationRow> cross_validation;
   std::optional<double> cross_validation_mean_abs, cross_validation_max_abs;
   std::vector<ForecastConsistencyRow> forecast_consistency;  ///< CFD V_C cells
+  std::vector<StartupWindowRow> startup_window;              ///< CFD T_S / R_hull cells
+  double startup_thrust_mean_abs = 0, startup_resistance_mean_abs = 0;  ///< relative
   std::vector<Check> checks;
   bool pass = false;
   std::vector<std::string> failed;  ///< names of failed checks

@@ -38,19 +38,14 @@ TEST(FastMath, SinCosAgreeWithLibmToRoundOff) {
 // reduction's last part: without P3 (2e-21 per unit of n) it would be ~1e-4 at n = 63660; with
 // it, 0 measured against libm at these points.
 TEST(FastMath, ReductionKeepsRelativeAccuracyNearLargeMultiplesOfHalfPi) {
-  for (long k : {12346L, 40000L, 63660L}) {  // even: sin is the small one
+  // Even k: sin is the small component; odd k: cos is.
+  for (long k : {12346L, 40000L, 63660L, 12345L, 40001L, 63659L}) {
     const double x = k * M_PI / 2;
     double s, c;
     wavecat::fast_sincos(x, s, c);
-    ASSERT_GT(std::abs(std::sin(x)), 1e-14);
-    EXPECT_LT(std::abs(s - std::sin(x)) / std::abs(std::sin(x)), 1e-6) << k;
-  }
-  for (long k : {12345L, 40001L, 63659L}) {  // odd: cos is the small one
-    const double x = k * M_PI / 2;
-    double s, c;
-    wavecat::fast_sincos(x, s, c);
-    ASSERT_GT(std::abs(std::cos(x)), 1e-14);
-    EXPECT_LT(std::abs(c - std::cos(x)) / std::abs(std::cos(x)), 1e-6) << k;
+    const double got = k % 2 == 0 ? s : c, want = k % 2 == 0 ? std::sin(x) : std::cos(x);
+    ASSERT_GT(std::abs(want), 1e-14);
+    EXPECT_LT(std::abs(got - want) / std::abs(want), 1e-6) << k;
   }
 }
 

@@ -53,21 +53,20 @@ struct WindowMean {
   double t0 = 0, t1 = 0, u = 0, T = 0, R = 0;
 };
 
-WindowMean window_mean(const std::vector<Sample>& s, double psi_lo, double psi_hi,
-                       double Sample::*key = &Sample::psi) {
+WindowMean window_mean(const std::vector<Sample>& s, double psi_lo, double psi_hi) {
   WindowMean w;
   const int n = static_cast<int>(s.size());
-  if (n < 2 || s.front().*key > psi_lo || s.back().*key < psi_hi) return w;
+  if (n < 2 || s.front().psi > psi_lo || s.back().psi < psi_hi) return w;
   // Sample-interval [j, j+1] containing the phase p (psi increasing in practice; scan from the
   // end so that a non-monotone start-up cannot confuse the window).
   auto locate = [&](double p) {
     int j = n - 2;
-    while (j > 0 && s[j].*key > p) --j;
+    while (j > 0 && s[j].psi > p) --j;
     return j;
   };
   auto frac = [&](int j, double p) {
-    const double d = s[j + 1].*key - s[j].*key;
-    return d > 0 ? std::clamp((p - s[j].*key) / d, 0.0, 1.0) : 0.0;
+    const double d = s[j + 1].psi - s[j].psi;
+    return d > 0 ? std::clamp((p - s[j].psi) / d, 0.0, 1.0) : 0.0;
   };
   const int ja = locate(psi_lo), jb = locate(psi_hi);
   const double fa = frac(ja, psi_lo), fb = frac(jb, psi_hi);

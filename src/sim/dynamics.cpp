@@ -80,8 +80,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   const double damp_exp = std::exp(-w2 * m.section.draft / g);
   const double damp_pre = cf.hull_radiation_damping * rho * g * g * 4.0 * damp_exp * damp_exp /
                           (w2 * omega_e);
-  double hull_fx = 0.0;     // hydrodynamic x-force on the hull (without the surge added mass)
-  double hull_fk_x = 0.0;   // its Froude-Krylov part
+  double hull_fk_x = 0.0;   // Froude-Krylov x-force on the hull (strip sum)
   double hull_rf = 0.0, hull_rw = 0.0, hull_raw = 0.0;  // friction, wave making, added (+ aft)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
@@ -112,7 +111,6 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     // Froude-Krylov surge force of the still-water sectional area, sampled (ut) at the strip's
     // depth at rest: ~zero mean (README: mean wave forces come from the added-resistance terms).
     const double Fx = rho * st.area0 * st.dx * ut;
-    hull_fx += Fx;
     hull_fk_x += Fx;
     fh += generalized_force(Vec2(Fx, Fz), pk.dp_dtheta);
     // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
@@ -145,6 +143,8 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   M[0](1, 2) += a_zt;
   M[0](2, 1) += a_zt;
   M[0](2, 2) += a_tt;
+  // Hydrodynamic x-force on the hull without the surge added mass: Froude-Krylov plus resistance.
+  double hull_fx = hull_fk_x;
   if (m.switches.hull_resistance) {
     const double L = m.vessel.hull.length;
     const double Re = std::abs(u) * L / m.env.nu;

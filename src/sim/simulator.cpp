@@ -1,6 +1,7 @@
 #include "sim/simulator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -28,21 +29,24 @@ constexpr double kStopOmegaStep = 1.0;
 constexpr int kMaxStopSubsteps = 64;
 constexpr double kStopMargin = 0.05;  ///< rad (2.9 deg)
 
+/// The quantities averaged over whole periods, in Sample::v and Window::iv.
+enum Quantity { kU, kT1, kT2, kR, kFriction, kWaveMaking, kAddedWaves, kFroudeKrylov, kQuantities };
+
 struct Sample {
-  double t, u, T1, T2, R;
-  double parts[4];  ///< hull friction, wave making, added in waves, Froude-Krylov x (Outputs)
+  double t;
+  std::array<double, kQuantities> v;  ///< surge speed, thrusts, R_hull and its parts (Outputs)
 };
 
 Sample sample_of(const State& s, const Outputs& o) {
-  return {s.t, s.qd[0], o.thrust[0], o.thrust[1], o.hull_resistance,
-          {o.hull_friction, o.hull_wave_making, o.hull_added_waves, o.hull_froude_krylov_x}};
+  return {s.t,
+          {s.qd[0], o.thrust[0], o.thrust[1], o.hull_resistance, o.hull_friction,
+           o.hull_wave_making, o.hull_added_waves, o.hull_froude_krylov_x}};
 }
 
 /// Integrals over one encounter period (or still-water window).
 struct Window {
   double t0 = 0, t1 = 0;
-  double iu = 0, iT1 = 0, iT2 = 0, iR = 0;
-  double iparts[4] = {0, 0, 0, 0};
+  std::array<double, kQuantities> iv{};  ///< integrals of Sample::v over the window
   double zmin = 1e300, zmax = -1e300, thmin = 1e300, thmax = -1e300;
   double phimin[2] = {1e300, 1e300}, phimax[2] = {-1e300, -1e300};
   void add(const Sample& a, const Sample& b, double wa, double wb) {
@@ -50,12 +54,8 @@ struct Window {
     const double ta = a.t + wa * (b.t - a.t), tb = a.t + wb * (b.t - a.t);
     auto lerp = [&](double x0, double x1, double s) { return x0 + s * (x1 - x0); };
     const double h = tb - ta;
-    iu += 0.5 * h * (lerp(a.u, b.u, wa) + lerp(a.u, b.u, wb));
-    iT1 += 0.5 * h * (lerp(a.T1, b.T1, wa) + lerp(a.T1, b.T1, wb));
-    iT2 += 0.5 * h * (lerp(a.T2, b.T2, wa) + lerp(a.T2, b.T2, wb));
-    iR += 0.5 * h * (lerp(a.R, b.R, wa) + lerp(a.R, b.R, wb));
-    for (int k = 0; k < 4; ++k)
-      iparts[k] += 0.5 * h * (lerp(a.parts[k], b.parts[k], wa) + lerp(a.parts[k], b.parts[k], wb));
+    for (int k = 0; k < kQuantities; ++k)
+      iv[k] += 0.5 * h * (lerp(a.v[k], b.v[k], wa) + lerp(a.v[k], b.v[k], wb));
   }
   double length() const { return t1 - t0; }
 };
@@ -254,7 +254,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       auto block = [&](int first) {
         double iq = 0.0, len = 0.0;
         for (int j = first; j < first + B; ++j) {
-          iq += towed ? periods[j].iT1 + periods[j].iT2 : periods[j].iu;
+          iq += towed ? periods[j].iv[kT1] + periods[j].iv[kT2] : periods[j].iv[kU];
           len += periods[j].length();
         }
         return iq / len;
@@ -301,8 +301,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   tot.t1 = periods[last - 1].t1;
   for (int j = first; j < last; ++j) {
     const Window& p = periods[j];
-    tot.iu += p.iu; tot.iT1 += p.iT1; tot.iT2 += p.iT2; tot.iR += p.iR;
-    for (int k = 0; k < 4; ++k) tot.iparts[k] += p.iparts[k];
+    for (int k = 0; k < kQuantities; ++k) tot.iv[k] += p.iv[k];
     tot.zmin = std::min(tot.zmin, p.zmin); tot.zmax = std::max(tot.zmax, p.zmax);
     tot.thmin = std::min(tot.thmin, p.thmin); tot.thmax = std::max(tot.thmax, p.thmax);
     for (int i = 0; i < 2; ++i) {
@@ -312,15 +311,15 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   }
   const double T = tot.length();
   sum.periods_averaged = last - first;
-  sum.velocity_mean = tot.iu / T;
-  sum.thrust_mean[0] = tot.iT1 / T;
-  sum.thrust_mean[1] = tot.iT2 / T;
+  sum.velocity_mean = tot.iv[kU] / T;
+  sum.thrust_mean[0] = tot.iv[kT1] / T;
+  sum.thrust_mean[1] = tot.iv[kT2] / T;
   sum.thrust_total_mean = sum.thrust_mean[0] + sum.thrust_mean[1];
-  sum.hull_resistance_mean = tot.iR / T;
-  sum.hull_friction_mean = tot.iparts[0] / T;
-  sum.hull_wave_making_mean = tot.iparts[1] / T;
-  sum.hull_added_waves_mean = tot.iparts[2] / T;
-  sum.hull_froude_krylov_mean = tot.iparts[3] / T;
+  sum.hull_resistance_mean = tot.iv[kR] / T;
+  sum.hull_friction_mean = tot.iv[kFriction] / T;
+  sum.hull_wave_making_mean = tot.iv[kWaveMaking] / T;
+  sum.hull_added_waves_mean = tot.iv[kAddedWaves] / T;
+  sum.hull_froude_krylov_mean = tot.iv[kFroudeKrylov] / T;
   sum.heave_amplitude = 0.5 * (tot.zmax - tot.zmin);
   sum.pitch_amplitude = 0.5 * (tot.thmax - tot.thmin);
   for (int i = 0; i < 2; ++i) {

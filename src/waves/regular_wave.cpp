@@ -317,11 +317,10 @@ FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclampe
   }
   const double F = deep_ ? 0.0 : q_ / E;  // exp(-k(z + 2h))
   double Ej = E, Fj = F;
-  double U = 0, W = 0, Uth = 0, Wth = 0, ch1 = 0;
+  double U = 0, W = 0, Uth = 0, Wth = 0;
   for (int j = 1; j <= nharm_; ++j) {
     const double ch = (Ej + Fj) * den_[j];
     const double sh = (Ej - Fj) * den_[j];
-    if (j == 1) ch1 = ch;
     U += vel_amp_[j] * ch * cs[j];
     W += vel_amp_[j] * sh * sn[j];
     Uth -= jvel_amp_[j] * ch * sn[j];  // dU/dtheta
@@ -329,21 +328,8 @@ FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclampe
     Ej *= E;
     Fj *= F;
   }
-  // dU/dz = k dW/dtheta and dW/dz = -k dU/dtheta (potential flow); d theta/dx = k dir,
-  // d theta/dt = -omega; u = dir U, w = W.
-  FlowPoint p;
-  p.u = dir_ * U;
-  p.w = W;
-  p.ut = -omega_ * dir_ * Uth;
-  p.wt = -omega_ * Wth;
-  p.ux = k_ * Uth;
-  p.uz = kdir_ * Wth;
-  p.wx = kdir_ * Wth;
-  p.wz = -k_ * Uth;
-  if (nharm_ == 1)
-    p.p_dyn = p_lin_ * ch1 * c1;
-  else
-    p.p_dyn = spec_.rho * (bern0_ + U * c_ - 0.5 * (U * U + W * W));
+  FlowPoint p = kinematics(U, W, Uth, Wth);
+  p.p_dyn = spec_.rho * (bern0_ + U * c_ - 0.5 * (U * U + W * W));  // Stokes (Airy returned above)
   return p;
 }
 

@@ -137,8 +137,15 @@ class RegularWave {
     if (F < 0.0) F = deep_ ? 0.0 : q_ / E;
     const double ch = (E + F) * den_[1], sh = (E - F) * den_[1];
     const double va = vel_amp_[1], ja = jvel_amp_[1];
-    const double U = va * ch * c1, W = va * sh * s1;
-    const double Uth = -(ja * ch * s1), Wth = ja * sh * c1;
+    FlowPoint p = kinematics(va * ch * c1, va * sh * s1, -(ja * ch * s1), ja * sh * c1);
+    p.p_dyn = p_lin_ * ch * c1;
+    return p;
+  }
+  /// Velocity, acceleration and gradients from the velocity along the propagation direction U,
+  /// the vertical one W and their phase derivatives (p_dyn left to the caller). dU/dz =
+  /// k dW/dtheta and dW/dz = -k dU/dtheta (potential flow); d theta/dx = k dir, d theta/dt =
+  /// -omega; u = dir U, w = W.
+  FlowPoint kinematics(double U, double W, double Uth, double Wth) const {
     FlowPoint p;
     p.u = dir_ * U;
     p.w = W;
@@ -148,7 +155,6 @@ class RegularWave {
     p.uz = kdir_ * Wth;
     p.wx = kdir_ * Wth;
     p.wz = -k_ * Uth;
-    p.p_dyn = p_lin_ * ch * c1;
     return p;
   }
   /// Kinematics from the fundamental phase (cos, sin) at depth z; E_unclamped = exp(k z) when

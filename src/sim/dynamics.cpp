@@ -89,20 +89,30 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   const bool fk_rest = m.switches.froude_krylov_surge_at_rest_depth;
   // One strip's forces and added mass, given the (ramped) wave flow at its sampling point and
   // the (ramped) du/dt for its Froude-Krylov surge force.
+  // Written in scalars, not Vec2/Vec3: Eigen's two-element temporaries here were stored as two
+  // 8-byte halves and reloaded as one 16-byte vector, a store-forwarding stall that cost ~25 % of
+  // an evaluation. The arithmetic is the same as point_kinematics + generalized_force.
+  const double hc = Rh.c, hs = Rh.s, thd_h = vh[2];
+  double fhx = fh[0], fhz = fh[1], fht = fh[2];  // fh, accumulated in scalars
   auto strip = [&](int i, const FlowPoint& fl, double ut) {
     const HullStrip& st = m.strips[i];
-    const PointKinematics pk = point_kinematics(qh, vh, Rh, st.r);
-    const double z_keel = pk.p[1];
+    const double rx = st.r[0], rz = st.r[1];
+    // Body-fixed keel point r: R r = (Rr_x, Rr_z), dp/dtheta = R' r = (Rr_z, -Rr_x).
+    const double Rr_z = -hs * rx + hc * rz;
+    const double dpx = Rr_z, dpz = -hc * rx - hs * rz;
+    const double z_keel = qh[1] + Rr_z;
+    const double vx = vh[0] + thd_h * dpx, vz = vh[1] + thd_h * dpz;
+    const double a_vp_z = -thd_h * thd_h * Rr_z;
     // Hydrostatics + Froude-Krylov, nonlinear in the relative immersion: the section is immersed
     // to the dynamic-pressure head at its mean depth (Smith effect included through the decay).
     const double h = fl.p_dyn / (rho * g) - z_keel;
     double Fz = rho * g * section_area(m.section, st.w, h) * st.dx;
     // Relative motion: heave added mass on the relative acceleration along the strip's path,
     // radiation damping and quadratic viscous damping on the relative velocity.
-    const double wr = pk.v[1] - fl.w;
-    const Vec2 Du = path_derivative(fl, pk.v);
+    const double wr = vz - fl.w;
+    const double Du_z = fl.wt + vx * fl.wx + vz * fl.wz;  // path_derivative(fl, v)[1]
     const double a33 = st.a33 * st.dx;
-    Fz += a33 * (Du[1] - pk.a_vp[1]);
+    Fz += a33 * (Du_z - a_vp_z);
     const double sn = sin_quadrant(std::min(0.5 * M_PI, w2 * st.bwl0 / (2.0 * g)));
     const double b33 = damp_pre * sn * sn * st.dx;
     Fz -= b33 * wr;
@@ -112,11 +122,13 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     // depth at rest: ~zero mean (README: mean wave forces come from the added-resistance terms).
     const double Fx = rho * st.area0 * st.dx * ut;
     hull_fk_x += Fx;
-    fh += generalized_force(Vec2(Fx, Fz), pk.dp_dtheta);
+    fhx += Fx;
+    fhz += Fz;
+    fht += dpx * Fx + dpz * Fz;  // generalized_force(F, dp/dtheta)[2]
     // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
     a_zz += a33;
-    a_zt += a33 * pk.dp_dtheta[1];
-    a_tt += a33 * pk.dp_dtheta[1] * pk.dp_dtheta[1];
+    a_zt += a33 * dpz;
+    a_tt += a33 * dpz * dpz;
   };
   if (waves) {
     // Flow at every strip's sampling point, in one sweep along the (straight) keel line.
@@ -139,6 +151,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     const FlowPoint calm;
     for (int i = 0; i < m.n_strips; ++i) strip(i, calm, 0.0);
   }
+  fh = Vec3(fhx, fhz, fht);
   M[0](1, 1) += a_zz;
   M[0](1, 2) += a_zt;
   M[0](2, 1) += a_zt;

@@ -37,14 +37,6 @@ inline FlowPoint scale_flow(FlowPoint f, double ramp) {
 }
 
 
-/// sin(x) for 0 <= x <= pi/2 by its Taylor series to x^13 (error < 1e-12): the radiation
-/// damping of every strip needs one per evaluation and libm's is the hot spot.
-inline double sin_quadrant(double x) {
-  const double x2 = x * x;
-  return x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-         x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0)))))));
-}
-
 /// Material derivative of the fluid velocity along the path of a point moving at velocity v.
 inline Vec2 path_derivative(const FlowPoint& f, const Vec2& v) {
   return {f.ut + v[0] * f.ux + v[1] * f.uz, f.wt + v[0] * f.wx + v[1] * f.wz};
@@ -84,72 +76,72 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double hull_rf = 0.0, hull_rw = 0.0, hull_raw = 0.0;  // friction, wave making, added (+ aft)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
   double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
-  // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth at
-  // rest (ModelSwitches::froude_krylov_surge_at_rest_depth).
-  const bool fk_rest = m.switches.froude_krylov_surge_at_rest_depth;
-  // One strip's forces and added mass, given the (ramped) wave flow at its sampling point and
-  // the (ramped) du/dt for its Froude-Krylov surge force.
-  // Written in scalars, not Vec2/Vec3: Eigen's two-element temporaries here were stored as two
-  // 8-byte halves and reloaded as one 16-byte vector, a store-forwarding stall that cost ~25 % of
-  // an evaluation. The arithmetic is the same as point_kinematics + generalized_force.
-  const double hc = Rh.c, hs = Rh.s, thd_h = vh[2];
-  double fhx = fh[0], fhz = fh[1], fht = fh[2];  // fh, accumulated in scalars
-  auto strip = [&](int i, const FlowPoint& fl, double ut) {
-    const HullStrip& st = m.strips[i];
-    const double rx = st.r[0], rz = st.r[1];
-    // Body-fixed keel point r: R r = (Rr_x, Rr_z), dp/dtheta = R' r = (Rr_z, -Rr_x).
-    const double Rr_z = -hs * rx + hc * rz;
-    const double dpx = Rr_z, dpz = -hc * rx - hs * rz;
-    const double z_keel = qh[1] + Rr_z;
-    const double vx = vh[0] + thd_h * dpx, vz = vh[1] + thd_h * dpz;
-    const double a_vp_z = -thd_h * thd_h * Rr_z;
-    // Hydrostatics + Froude-Krylov, nonlinear in the relative immersion: the section is immersed
-    // to the dynamic-pressure head at its mean depth (Smith effect included through the decay).
-    const double h = fl.p_dyn / (rho * g) - z_keel;
-    double Fz = rho * g * section_area(m.section, st.w, h) * st.dx;
-    // Relative motion: heave added mass on the relative acceleration along the strip's path,
-    // radiation damping and quadratic viscous damping on the relative velocity.
-    const double wr = vz - fl.w;
-    const double Du_z = fl.wt + vx * fl.wx + vz * fl.wz;  // path_derivative(fl, v)[1]
-    const double a33 = st.a33 * st.dx;
-    Fz += a33 * (Du_z - a_vp_z);
-    const double sn = sin_quadrant(std::min(0.5 * M_PI, w2 * st.bwl0 / (2.0 * g)));
-    const double b33 = damp_pre * sn * sn * st.dx;
-    Fz -= b33 * wr;
-    Fz -= 0.5 * rho * cf.hull_viscous_heave * st.bwl0 * std::abs(wr) * wr * st.dx;
-    gb_integral += b33 * wr * wr;
-    // Froude-Krylov surge force of the still-water sectional area, sampled (ut) at the strip's
-    // depth at rest: ~zero mean (README: mean wave forces come from the added-resistance terms).
-    const double Fx = rho * st.area0 * st.dx * ut;
-    hull_fk_x += Fx;
-    fhx += Fx;
-    fhz += Fz;
-    fht += dpx * Fx + dpz * Fz;  // generalized_force(F, dp/dtheta)[2]
-    // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
-    a_zz += a33;
-    a_zt += a33 * dpz;
-    a_tt += a33 * dpz * dpz;
-  };
+  // Wave flow at every strip's sampling point (one sweep along the straight keel line), then
+  // the strip forces for all strips at once (hydro/hull_strips.hpp), summed in strip order.
+  StripFlow flow;
+  const int ns = m.n_strips;
   if (waves) {
-    // Flow at every strip's sampling point, in one sweep along the (straight) keel line.
     const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
     const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
-    if (fk_rest) {
+    auto put = [&](int i, const FlowPoint& fl) {
+      flow.p_dyn[i] = ramp * fl.p_dyn;
+      flow.w[i] = ramp * fl.w;
+      flow.wt[i] = ramp * fl.wt;
+      flow.wx[i] = ramp * fl.wx;
+      flow.wz[i] = ramp * fl.wz;
+    };
+    // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth
+    // at rest (ModelSwitches::froude_krylov_surge_at_rest_depth).
+    if (m.switches.froude_krylov_surge_at_rest_depth) {
       m.wave.sweep_two_depths(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
-                              m.fk_sampling_dz, m.n_strips, t,
+                              m.fk_sampling_dz, ns, t,
                               [&](int i, const FlowPoint& fl, const FlowPoint& at_rest) {
-                                strip(i, scale_flow(fl, ramp), ramp * at_rest.ut);
+                                put(i, fl);
+                                flow.ut_rest[i] = ramp * at_rest.ut;
                               });
     } else {
-      m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], m.n_strips, t,
+      m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], ns, t,
                         [&](int i, const FlowPoint& fl) {
-                          const FlowPoint f = scale_flow(fl, ramp);
-                          strip(i, f, f.ut);
+                          put(i, fl);
+                          flow.ut_rest[i] = ramp * fl.ut;
                         });
     }
   } else {
-    const FlowPoint calm;
-    for (int i = 0; i < m.n_strips; ++i) strip(i, calm, 0.0);
+    std::fill_n(flow.p_dyn, ns, 0.0);
+    std::fill_n(flow.w, ns, 0.0);
+    std::fill_n(flow.wt, ns, 0.0);
+    std::fill_n(flow.wx, ns, 0.0);
+    std::fill_n(flow.wz, ns, 0.0);
+    std::fill_n(flow.ut_rest, ns, 0.0);
+  }
+  for (int i = ns; i < (ns + 3) / 4 * 4; ++i)  // the kernel's padding lanes: finite inputs
+    flow.p_dyn[i] = flow.w[i] = flow.wt[i] = flow.wx[i] = flow.wz[i] = flow.ut_rest[i] = 0.0;
+  StripMotion sm;
+  sm.z = qh[1];
+  sm.u = vh[0];
+  sm.w = vh[1];
+  sm.theta_dot = vh[2];
+  sm.cos_theta = Rh.c;
+  sm.sin_theta = Rh.s;
+  sm.rho = rho;
+  sm.g = g;
+  sm.omega_sq = w2;
+  sm.damping_prefactor = damp_pre;
+  sm.viscous_heave = cf.hull_viscous_heave;
+  StripForces sf;
+  strip_forces(m.section, m.strip_arrays, flow, sm, sf);
+  double fhx = fh[0], fhz = fh[1], fht = fh[2];
+  for (int i = 0; i < ns; ++i) {
+    const double a33 = m.strip_arrays.a33dx[i], dz = sf.dz_dtheta[i];
+    hull_fk_x += sf.fx[i];
+    fhx += sf.fx[i];
+    fhz += sf.fz[i];
+    fht += sf.moment[i];
+    gb_integral += sf.b33_wr2[i];
+    // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
+    a_zz += a33;
+    a_zt += a33 * dz;
+    a_tt += a33 * dz * dz;
   }
   fh = Vec3(fhx, fhz, fht);
   M[0](1, 1) += a_zz;

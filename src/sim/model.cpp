@@ -98,7 +98,16 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     s.a33 = c.hull_added_mass * Clewis * rho * M_PI * s.bwl0 * s.bwl0 / 8.0;
     m.wetted_surface += section_girth(m.section, s.w, h.design_draft) * s.dx;
     m.displacement_volume += s.area0 * s.dx;
+    StripArrays& sa = m.strip_arrays;
+    sa.rx[i] = s.r[0];
+    sa.rz[i] = s.r[1];
+    sa.w[i] = s.w;
+    sa.dx[i] = s.dx;
+    sa.a33dx[i] = s.a33 * s.dx;
+    sa.area0[i] = s.area0;
+    sa.bwl0[i] = s.bwl0;
   }
+  m.strip_arrays.n = opt.n_strips;
   m.hull_surge_added_mass = c.hull_surge_added_mass * rho * m.displacement_volume;
   m.wave_resistance = michell_table(L, h.beam, h.design_draft, h.waterline_exponent,
                                      h.section_exponent, 0.5 * m.wetted_surface, m.env.g);

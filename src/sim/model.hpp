@@ -8,6 +8,7 @@
 
 #include "hydro/foil.hpp"
 #include "hydro/hull.hpp"
+#include "hydro/hull_strips.hpp"
 #include "hydro/wave_resistance.hpp"
 #include "multibody/hinged_system.hpp"
 #include "vessel/vessel.hpp"
@@ -39,8 +40,6 @@ struct ModelSwitches {
   /// off (the thrust/resistance-curve method of the paper's ref. [11]). NaN: self-propelled.
   double tow_speed = std::numeric_limits<double>::quiet_NaN();
 };
-
-constexpr int kMaxStrips = 64;
 
 struct HullStrip {
   Vec2 r;            ///< keel point of the strip in the hull body frame, m
@@ -77,6 +76,7 @@ struct Model {
   SectionShape section;
   int n_strips = 0;
   std::array<HullStrip, kMaxStrips> strips{};
+  StripArrays strip_arrays;       ///< the same strips as arrays, for the force kernel
   double strip_zc_offset = 0;     ///< flow sampling point above the keel, m (mean section depth)
   /// Earth z of the first strip's flow sampling point at rest and its step to the next strip, m:
   /// the depths at which the Froude-Krylov surge force samples the wave (see

@@ -1,0 +1,74 @@
+#pragma once
+// The per-strip forces of the strip-theory hull, for all strips at once.
+//
+// Every right-hand-side evaluation computes, for each of the ~24 strips, the nonlinear
+// hydrostatic + Froude-Krylov heave force, the added-mass, radiation and viscous heave forces and
+// the linear Froude-Krylov surge force (the physics is documented at each line of the .cpp). The
+// strips are independent of each other, so the kernel works on structure-of-arrays inputs and
+// outputs and is compiled for AVX2 as well as the x86-64 baseline (chosen at load time): ~2x
+// faster than the former per-strip loop over Eigen 2-vectors. The lanes do exactly the scalar
+// operations in the same order, and the sums over strips are left to the caller in strip order,
+// so the result does not depend on which version runs.
+//
+// Frames and signs (multibody/planar.hpp): earth x forward, z up; hull pitch theta positive bow
+// down; forces on the hull in the earth frame, N; generalized pitch moment about the hull CG, N m.
+#include "hydro/hull.hpp"
+
+namespace wavecat {
+
+constexpr int kMaxStrips = 64;
+
+/// The strips of both demihulls (each strip stands for both, through dx), structure of arrays.
+struct StripArrays {
+  int n = 0;
+  alignas(64) double rx[kMaxStrips] = {};    ///< keel point in the hull body frame, m
+  alignas(64) double rz[kMaxStrips] = {};
+  alignas(64) double w[kMaxStrips] = {};     ///< waterline factor, -
+  alignas(64) double dx[kMaxStrips] = {};    ///< strip length times number of demihulls, m
+  alignas(64) double a33dx[kMaxStrips] = {}; ///< heave added mass of the strip, kg
+  alignas(64) double area0[kMaxStrips] = {}; ///< still-water sectional area, m^2
+  alignas(64) double bwl0[kMaxStrips] = {};  ///< still-water waterline breadth, m
+};
+
+/// The (ramped) wave flow at each strip's sampling point: dynamic pressure, Pa; vertical velocity,
+/// m/s; its time and space derivatives; and du/dt at the strip's rest depth (Froude-Krylov
+/// surge), m/s^2.
+struct StripFlow {
+  alignas(64) double p_dyn[kMaxStrips];
+  alignas(64) double w[kMaxStrips];
+  alignas(64) double wt[kMaxStrips];
+  alignas(64) double wx[kMaxStrips];
+  alignas(64) double wz[kMaxStrips];
+  alignas(64) double ut_rest[kMaxStrips];
+};
+
+/// Hull motion and the per-evaluation constants of the strip forces.
+struct StripMotion {
+  double z = 0, u = 0, w = 0, theta_dot = 0;  ///< hull CG heave (m), velocities (m/s, rad/s)
+  double cos_theta = 1, sin_theta = 0;
+  double rho = 1025, g = 9.81;
+  double omega_sq = 0;          ///< encounter frequency squared (radiation damping), rad^2/s^2
+  double damping_prefactor = 0; ///< rho g^2 4 exp(-2 omega^2 T/g) / omega^3 times the coefficient
+  double viscous_heave = 0;     ///< quadratic viscous heave damping coefficient, -
+};
+
+/// Per-strip results.
+struct StripForces {
+  alignas(64) double fx[kMaxStrips];      ///< surge force (Froude-Krylov), N
+  alignas(64) double fz[kMaxStrips];      ///< heave force, N
+  alignas(64) double moment[kMaxStrips];  ///< generalized pitch moment (dp/dtheta . F), N m
+  alignas(64) double dz_dtheta[kMaxStrips]; ///< keel point's dz/dtheta (mass-matrix coupling), m
+  alignas(64) double b33_wr2[kMaxStrips]; ///< radiation damping power b33 w_r^2 (Gerritsma-Beukelman), W
+};
+
+/// Fills `out` for the first s.n strips (rounded up to a multiple of 4: the arrays are padded, and
+/// the padding lanes hold finite garbage that callers ignore). The inputs beyond s.n must be
+/// finite (zero-filled by the caller).
+void strip_forces(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
+                  const StripMotion& m, StripForces& out);
+/// The same, one strip at a time with the scalar section_area (the oracle of the vector kernel in
+/// tests/test_hull_strips.cpp).
+void strip_forces_reference(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
+                            const StripMotion& m, StripForces& out);
+
+}  // namespace wavecat

@@ -65,32 +65,62 @@ class HingedSystem {
     return C;
   }
 
-  /// Solves S x = b in place for a symmetric positive definite S by an unrolled Cholesky
-  /// factorisation (NC is 4 here; Eigen's LLT/LDLT of a fixed 4x4 took ~8 % of a forecast).
-  /// Returns false if S is not positive definite to round-off.
+  /// Solves S x = b in place for a symmetric positive definite S (NC = 2 NH) by a block LDL^T
+  /// factorisation with the hinges' 2x2 blocks as pivots, each inverted in closed form: one
+  /// division per hinge and no square roots. The scalar Cholesky it replaces was a chain of four
+  /// square roots and twelve divisions, latency-bound at ~15 % of a forecast. Returns false if a
+  /// pivot is not positive definite to round-off (relative to the diagonal of S).
   static bool cholesky_solve(const MatCC& S, VecC& b) {
-    double L[NC][NC] = {};
-    for (int j = 0; j < NC; ++j) {
-      double d = S(j, j);
-      for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-      if (!(d > 1e-14 * std::abs(S(j, j)))) return false;
-      L[j][j] = std::sqrt(d);
-      const double inv = 1.0 / L[j][j];
-      for (int i = j + 1; i < NC; ++i) {
-        double x = S(i, j);
-        for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
-        L[i][j] = x * inv;
+    struct M2 {
+      double a = 0, b = 0, c = 0, d = 0;  // [a b; c d]
+    };
+    auto block = [&](int i, int j) {
+      return M2{S(2 * i, 2 * j), S(2 * i, 2 * j + 1), S(2 * i + 1, 2 * j), S(2 * i + 1, 2 * j + 1)};
+    };
+    auto mul = [](const M2& x, const M2& y) {
+      return M2{x.a * y.a + x.b * y.c, x.a * y.b + x.b * y.d, x.c * y.a + x.d * y.c,
+                x.c * y.b + x.d * y.d};
+    };
+    auto mul_t = [](const M2& x, const M2& y) {  // x y^T
+      return M2{x.a * y.a + x.b * y.b, x.a * y.c + x.b * y.d, x.c * y.a + x.d * y.b,
+                x.c * y.c + x.d * y.d};
+    };
+    auto sub = [](M2& x, const M2& y) { x.a -= y.a; x.b -= y.b; x.c -= y.c; x.d -= y.d; };
+    M2 L[NH][NH], Dinv[NH], D[NH];
+    for (int j = 0; j < NH; ++j) {
+      M2 Dj = block(j, j);
+      for (int k = 0; k < j; ++k) sub(Dj, mul_t(mul(L[j][k], D[k]), L[j][k]));
+      const double det = Dj.a * Dj.d - Dj.b * Dj.c;
+      const double scale = std::abs(S(2 * j, 2 * j)) * std::abs(S(2 * j + 1, 2 * j + 1));
+      if (!(Dj.a > 1e-14 * std::abs(S(2 * j, 2 * j))) || !(det > 1e-14 * scale)) return false;
+      const double r = 1.0 / det;
+      D[j] = Dj;
+      Dinv[j] = M2{Dj.d * r, -Dj.b * r, -Dj.c * r, Dj.a * r};
+      for (int i = j + 1; i < NH; ++i) {
+        M2 x = block(i, j);
+        for (int k = 0; k < j; ++k) sub(x, mul_t(mul(L[i][k], D[k]), L[j][k]));
+        L[i][j] = mul(x, Dinv[j]);
       }
     }
-    for (int i = 0; i < NC; ++i) {  // L y = b
-      double x = b[i];
-      for (int k = 0; k < i; ++k) x -= L[i][k] * b[k];
-      b[i] = x / L[i][i];
+    double y[NC];
+    for (int i = 0; i < NH; ++i) {  // L y = b (unit block diagonal)
+      double y0 = b[2 * i], y1 = b[2 * i + 1];
+      for (int k = 0; k < i; ++k) {
+        y0 -= L[i][k].a * y[2 * k] + L[i][k].b * y[2 * k + 1];
+        y1 -= L[i][k].c * y[2 * k] + L[i][k].d * y[2 * k + 1];
+      }
+      y[2 * i] = y0;
+      y[2 * i + 1] = y1;
     }
-    for (int i = NC - 1; i >= 0; --i) {  // L^T x = y
-      double x = b[i];
-      for (int k = i + 1; k < NC; ++k) x -= L[k][i] * b[k];
-      b[i] = x / L[i][i];
+    for (int i = NH - 1; i >= 0; --i) {  // L^T x = D^-1 y
+      double z0 = Dinv[i].a * y[2 * i] + Dinv[i].b * y[2 * i + 1];
+      double z1 = Dinv[i].c * y[2 * i] + Dinv[i].d * y[2 * i + 1];
+      for (int k = i + 1; k < NH; ++k) {
+        z0 -= L[k][i].a * b[2 * k] + L[k][i].c * b[2 * k + 1];
+        z1 -= L[k][i].b * b[2 * k] + L[k][i].d * b[2 * k + 1];
+      }
+      b[2 * i] = z0;
+      b[2 * i + 1] = z1;
     }
     return true;
   }

@@ -125,6 +125,33 @@ class HingedSystem {
     return true;
   }
 
+  /// One end of a hinge: its body, the sign of its block in C_q (+1 body a, -1 body b), the
+  /// hinge point's dp/dtheta = R' r (dx, dz) and R r (arm), m, in the earth frame.
+  struct End {
+    int body = 0;
+    double sign = 1, dx = 0, dz = 0, arm_x = 0, arm_z = 0;
+  };
+  using Ends = std::array<std::array<End, 2>, NH>;
+  Ends hinge_ends(const Rotations& R) const {
+    Ends ends;
+    for (int h = 0; h < NH; ++h) {
+      const Hinge& H = hinges[h];
+      for (int e = 0; e < 2; ++e) {
+        const int b = e == 0 ? H.body_a : H.body_b;
+        const Vec2& r = e == 0 ? H.r_a : H.r_b;
+        const Rot2& Rb = R[b];
+        End& E = ends[h][e];
+        E.body = b;
+        E.sign = e == 0 ? 1.0 : -1.0;
+        E.arm_x = Rb.c * r[0] + Rb.s * r[1];   // Rot2::apply
+        E.arm_z = -Rb.s * r[0] + Rb.c * r[1];
+        E.dx = E.arm_z;                        // Rot2::dapply = (Rr_z, -Rr_x)
+        E.dz = -E.arm_x;
+      }
+    }
+    return ends;
+  }
+
   /// Jacobian C_q and gamma at (q, q'). `R` (optional): the bodies' rotations at q, when the
   /// caller has them already (saves a sin/cos pair per body).
   void jacobian(const VecQ& q, const VecQ& qd, MatCQ& Cq, VecC* gamma,
@@ -149,45 +176,83 @@ class HingedSystem {
   /// (symmetric positive definite) mass matrix. Returns false if a block is singular.
   bool solve(const VecQ& q, const VecQ& qd, const std::array<Mat3, NB>& M_blocks, const VecQ& f,
              VecQ& qdd, VecC& lambda, const std::array<Rot2, NB>* R = nullptr) const {
-    MatCQ Cq;
-    VecC gamma;
-    jacobian(q, qd, Cq, &gamma, R);
-    // Minv * [f, Cq^T] body by body, with the closed-form inverse of each symmetric 3x3 block
-    // (cofactors; a factorisation with a matrix right-hand side went through Eigen's general
-    // triangular-solve path and cost more than the forces).
-    VecQ Minv_f;
-    Eigen::Matrix<double, NQ, NC> Minv_CqT;
+    const Rotations Rq = R ? *R : rotations(q);
+    // Body by body, with the closed-form inverse Mi of each symmetric 3x3 block (cofactors):
+    // Minv f, and G_he = Mi_b C_he^T for each hinge end e on body b. C_q is never formed: the
+    // row pair of hinge h has [s I, s d] on each of its two bodies (s = +1 on body a, -1 on b;
+    // d = dp/dtheta of the hinge point), so every product is a few scalar lines. Scalars, not
+    // Eigen 2- and 3-vectors: those went through memory as halves and were reloaded as packed
+    // vectors (a store-forwarding stall), and C_q is two-thirds zeros.
+    double Mi[NB][3][3], Mf[NB][3];
     for (int b = 0; b < NB; ++b) {
-      Mat3 Mi;
-      if (!inverse_spd3(M_blocks[b], Mi)) return false;
-      Minv_f.template segment<3>(3 * b).noalias() = Mi * f.template segment<3>(3 * b);
-      Minv_CqT.template block<3, NC>(3 * b, 0).noalias() =
-          Mi * Cq.template block<NC, 3>(0, 3 * b).transpose();
+      if (!inverse_spd3(M_blocks[b], Mi[b])) return false;
+      for (int r = 0; r < 3; ++r)
+        Mf[b][r] = Mi[b][r][0] * f[3 * b] + Mi[b][r][1] * f[3 * b + 1] + Mi[b][r][2] * f[3 * b + 2];
     }
-    MatCC S;
-    S.noalias() = Cq.lazyProduct(Minv_CqT);
-    lambda.noalias() = Cq.lazyProduct(Minv_f) - gamma;
+    Ends ends = hinge_ends(Rq);
+    double G[NH][2][3][2];  // G[h][e] = Mi_b C_he^T, 3x2
+    for (int h = 0; h < NH; ++h)
+      for (int e = 0; e < 2; ++e) {
+        const End& E = ends[h][e];
+        const double(*M)[3] = Mi[E.body];
+        for (int r = 0; r < 3; ++r) {
+          G[h][e][r][0] = E.sign * (M[r][0] + E.dx * M[r][2]);
+          G[h][e][r][1] = E.sign * (M[r][1] + E.dz * M[r][2]);
+        }
+      }
+    // S = C_q Minv C_q^T (hinges share the hull, so the off-diagonal blocks come from it) and
+    // the right-hand side C_q Minv f - gamma, gamma = -(C_q q')_q q' = w_a^2 R_a r_a - w_b^2 R_b r_b.
+    MatCC S = MatCC::Zero();
+    for (int h = 0; h < NH; ++h) {
+      for (int e = 0; e < 2; ++e) {
+        const End& E = ends[h][e];
+        const double w = qd[3 * E.body + 2];
+        const double* m = Mf[E.body];
+        lambda[2 * h] = (e == 0 ? 0.0 : lambda[2 * h]) + E.sign * (m[0] + E.dx * m[2]) -
+                        E.sign * w * w * E.arm_x;
+        lambda[2 * h + 1] = (e == 0 ? 0.0 : lambda[2 * h + 1]) + E.sign * (m[1] + E.dz * m[2]) -
+                            E.sign * w * w * E.arm_z;
+        for (int k = 0; k < NH; ++k)
+          for (int e2 = 0; e2 < 2; ++e2) {
+            if (ends[k][e2].body != E.body) continue;
+            const double(*g)[2] = G[k][e2];
+            for (int j = 0; j < 2; ++j) {
+              S(2 * h, 2 * k + j) += E.sign * (g[0][j] + E.dx * g[2][j]);
+              S(2 * h + 1, 2 * k + j) += E.sign * (g[1][j] + E.dz * g[2][j]);
+            }
+          }
+      }
+    }
     if (!cholesky_solve(S, lambda)) return false;
-    qdd = Minv_f;
-    qdd.noalias() -= Minv_CqT.lazyProduct(lambda);
+    double a[NB][3];
+    for (int b = 0; b < NB; ++b)
+      for (int r = 0; r < 3; ++r) a[b][r] = Mf[b][r];
+    for (int h = 0; h < NH; ++h)
+      for (int e = 0; e < 2; ++e) {
+        const int b = ends[h][e].body;
+        for (int r = 0; r < 3; ++r)
+          a[b][r] -= G[h][e][r][0] * lambda[2 * h] + G[h][e][r][1] * lambda[2 * h + 1];
+      }
+    for (int b = 0; b < NB; ++b)
+      for (int r = 0; r < 3; ++r) qdd[3 * b + r] = a[b][r];
     return true;
   }
 
   /// Inverse of a symmetric positive definite 3x3 matrix by cofactors; false if it is not
   /// positive definite (leading minors) or is ill-conditioned to round-off.
-  static bool inverse_spd3(const Mat3& A, Mat3& inv) {
+  static bool inverse_spd3(const Mat3& A, double (&inv)[3][3]) {
     const double a = A(0, 0), b = A(0, 1), c = A(0, 2), d = A(1, 1), e = A(1, 2), g = A(2, 2);
     const double c00 = d * g - e * e, c01 = c * e - b * g, c02 = b * e - c * d;
     const double det = a * c00 + b * c01 + c * c02;
     const double scale = std::abs(a) * std::abs(d) * std::abs(g);
     if (!(a > 0.0) || !(a * d - b * b > 0.0) || !(det > 1e-14 * scale)) return false;
     const double r = 1.0 / det;
-    inv(0, 0) = c00 * r;
-    inv(0, 1) = inv(1, 0) = c01 * r;
-    inv(0, 2) = inv(2, 0) = c02 * r;
-    inv(1, 1) = (a * g - c * c) * r;
-    inv(1, 2) = inv(2, 1) = (b * c - a * e) * r;
-    inv(2, 2) = (a * d - b * b) * r;
+    inv[0][0] = c00 * r;
+    inv[0][1] = inv[1][0] = c01 * r;
+    inv[0][2] = inv[2][0] = c02 * r;
+    inv[1][1] = (a * g - c * c) * r;
+    inv[1][2] = inv[2][1] = (b * c - a * e) * r;
+    inv[2][2] = (a * d - b * b) * r;
     return true;
   }
 

@@ -93,12 +93,9 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth
     // at rest (ModelSwitches::froude_krylov_surge_at_rest_depth).
     if (m.switches.froude_krylov_surge_at_rest_depth) {
-      m.wave.sweep_two_depths(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
-                              m.fk_sampling_dz, ns, t,
-                              [&](int i, const FlowPoint& fl, const FlowPoint& at_rest) {
-                                put(i, fl);
-                                flow.ut_rest[i] = ramp * at_rest.ut;
-                              });
+      m.wave.strip_sweep(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
+                         m.fk_sampling_dz, ns, t, ramp, flow.p_dyn, flow.w, flow.wt, flow.wx,
+                         flow.wz, flow.ut_rest);
     } else {
       m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], ns, t,
                         [&](int i, const FlowPoint& fl) {

@@ -334,3 +334,117 @@ FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclampe
 }
 
 }  // namespace wavecat
+
+namespace wavecat {
+
+namespace {
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4l __attribute__((vector_size(32)));
+inline v4d load4(const double* p) {
+  v4d v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
+
+/// Airy kinematics of four points (airy_at's arithmetic, in its order) from the phase (c, s) and
+/// the depth factors E = exp(k z), F = exp(-k (z + 2h)) of each.
+struct AiryConstants {
+  double den, va, ja, omega, dir, k, kdir, p_lin, scale;
+};
+__attribute__((target_clones("avx2", "default")))
+void airy_strip_kernel(const AiryConstants& K, int n, const double* c, const double* s,
+                       const double* Ea, const double* Fa, const double* Eb, const double* Fb,
+                       double* p_dyn, double* w, double* wt, double* wx, double* wz,
+                       double* ut_b) {
+  for (int i = 0; i < n; i += 4) {
+    const v4d c1 = load4(c + i), s1 = load4(s + i);
+    {
+      const v4d ch = (load4(Ea + i) + load4(Fa + i)) * K.den;
+      const v4d sh = (load4(Ea + i) - load4(Fa + i)) * K.den;
+      const v4d W = K.va * sh * s1;
+      const v4d Uth = -(K.ja * ch * s1), Wth = K.ja * sh * c1;
+      store4(w + i, K.scale * W);
+      store4(wt + i, K.scale * (-K.omega * Wth));
+      store4(wx + i, K.scale * (K.kdir * Wth));
+      store4(wz + i, K.scale * (-K.k * Uth));
+      store4(p_dyn + i, K.scale * (K.p_lin * ch * c1));
+    }
+    {
+      const v4d ch = (load4(Eb + i) + load4(Fb + i)) * K.den;
+      const v4d Uth = -(K.ja * ch * s1);
+      store4(ut_b + i, K.scale * (-K.omega * K.dir * Uth));
+    }
+  }
+}
+}  // namespace
+
+void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, double zb0,
+                              double dzb, int n, double t, double scale, double* p_dyn, double* w,
+                              double* wt, double* wx, double* wz, double* ut_b) const {
+  if (n <= 0) return;
+  const int n4 = (n + 3) / 4 * 4;
+  if (nharm_ != 1) {
+    for (int i = n; i < n4; ++i) p_dyn[i] = w[i] = wt[i] = wx[i] = wz[i] = ut_b[i] = 0.0;
+    sweep_two_depths(x0, dx, za0, dza, zb0, dzb, n, t,
+                     [&](int i, const FlowPoint& a, const FlowPoint& b) {
+                       p_dyn[i] = scale * a.p_dyn;
+                       w[i] = scale * a.w;
+                       wt[i] = scale * a.wt;
+                       wx[i] = scale * a.wx;
+                       wz[i] = scale * a.wz;
+                       ut_b[i] = scale * b.ut;
+                     });
+    return;
+  }
+  // The recurrences of sweep_two_depths; points where airy_at would clamp (above the local
+  // surface, below the bed, or an underflowed depth factor) are recomputed by airy_at itself.
+  constexpr int N = 64;
+  if (n4 > N) throw std::invalid_argument("strip_sweep: at most 64 points");
+  alignas(32) double c[N], s[N], Ea[N], Fa[N], Eb[N], Fb[N];
+  const double th0 = kdir_ * x0 - phase0_ - omega_ * t, dth = kdir_ * dx;
+  double cc, ss, dc, ds;
+  fast_sincos(th0, ss, cc);
+  fast_sincos(dth, ds, dc);
+  double ea = std::exp(k_ * za0), eb = std::exp(k_ * zb0);
+  const double dEa = std::exp(k_ * dza), dEb = std::exp(k_ * dzb);
+  double fa = deep_ ? 0.0 : q_ / ea, fb = deep_ ? 0.0 : q_ / eb;
+  const double dFa = deep_ ? 1.0 : 1.0 / dEa, dFb = deep_ ? 1.0 : 1.0 / dEb;
+  unsigned long long clamp_mask = 0;
+  for (int i = 0; i < n; ++i) {
+    c[i] = cc;
+    s[i] = ss;
+    Ea[i] = ea;
+    Eb[i] = eb;
+    Fa[i] = fa;
+    Fb[i] = fb;
+    const double eta = eta_amp_[1] * cc;
+    const double za = za0 + i * dza, zb = zb0 + i * dzb;
+    if (za > eta || za < -spec_.depth || ea <= 0.0 || zb > eta || zb < -spec_.depth || eb <= 0.0)
+      clamp_mask |= 1ull << i;
+    const double cn = cc * dc - ss * ds;
+    ss = ss * dc + cc * ds;
+    cc = cn;
+    ea *= dEa;
+    eb *= dEb;
+    fa *= dFa;
+    fb *= dFb;
+  }
+  for (int i = n; i < n4; ++i) c[i] = s[i] = Ea[i] = Fa[i] = Eb[i] = Fb[i] = 0.0;
+  const AiryConstants K{den_[1], vel_amp_[1], jvel_amp_[1], omega_, dir_, k_, kdir_, p_lin_, scale};
+  airy_strip_kernel(K, n4, c, s, Ea, Fa, Eb, Fb, p_dyn, w, wt, wx, wz, ut_b);
+  while (clamp_mask) {
+    const int i = __builtin_ctzll(clamp_mask);
+    clamp_mask &= clamp_mask - 1;
+    const FlowPoint a = airy_at(c[i], s[i], za0 + i * dza, Ea[i], Fa[i]);
+    const FlowPoint b = airy_at(c[i], s[i], zb0 + i * dzb, Eb[i], Fb[i]);
+    p_dyn[i] = scale * a.p_dyn;
+    w[i] = scale * a.w;
+    wt[i] = scale * a.wt;
+    wx[i] = scale * a.wx;
+    wz[i] = scale * a.wz;
+    ut_b[i] = scale * b.ut;
+  }
+}
+
+}  // namespace wavecat

@@ -1,0 +1,108 @@
+// The vectorised hull-strip path (RegularWave::strip_sweep + hydro/hull_strips strip_forces) is
+// an optimisation of the scalar one (sweep_two_depths + the reference strip loop): it must give
+// the same numbers bit for bit, including the points that airy_at clamps to the free surface and
+// the strips that are dry or immersed past the draft, and for any strip count (padding lanes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "hydro/hull_strips.hpp"
+#include "waves/regular_wave.hpp"
+
+namespace wavecat {
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+WaveSpec wave(WaveTheory th, double depth) {
+  WaveSpec s;
+  s.height = 0.30;  // steep (H / lambda = 0.05) so that points near the crest are clamped
+  s.wavelength = 6.0;
+  s.depth = depth;
+  s.theory = th;
+  return s;
+}
+
+TEST(StripSweep, EqualsSweepTwoDepthsBitForBitIncludingClampedPoints) {
+  for (WaveTheory th : {WaveTheory::Airy, WaveTheory::Stokes5}) {
+    for (double depth : {10.0, 2000.0}) {  // finite depth and the deep-water branch
+      const RegularWave w(wave(th, depth));
+      for (int n : {1, 5, 24, 63}) {
+        // A line from above the crest (z = +0.2 m) down to -0.5 m, and the rest-depth line.
+        const double x0 = -1.3, dx = 4.0 / n, za0 = 0.2, dza = -0.7 / n, zb0 = -0.15,
+                     dzb = -0.01 / n, t = 3.7, scale = 0.8;
+        alignas(64) double p[64], ww[64], wt[64], wx[64], wz[64], ut[64];
+        w.strip_sweep(x0, dx, za0, dza, zb0, dzb, n, t, scale, p, ww, wt, wx, wz, ut);
+        int clamped = 0, i_checked = 0;
+        w.sweep_two_depths(x0, dx, za0, dza, zb0, dzb, n, t,
+                           [&](int i, const FlowPoint& a, const FlowPoint& b) {
+                             ++i_checked;
+                             if (za0 + i * dza > w.elevation(x0 + i * dx, t)) ++clamped;
+                             EXPECT_TRUE(same_bits(p[i], scale * a.p_dyn)) << i;
+                             EXPECT_TRUE(same_bits(ww[i], scale * a.w)) << i;
+                             EXPECT_TRUE(same_bits(wt[i], scale * a.wt)) << i;
+                             EXPECT_TRUE(same_bits(wx[i], scale * a.wx)) << i;
+                             EXPECT_TRUE(same_bits(wz[i], scale * a.wz)) << i;
+                             EXPECT_TRUE(same_bits(ut[i], scale * b.ut)) << i;
+                           });
+        EXPECT_EQ(i_checked, n);
+        if (n >= 24) EXPECT_GT(clamped, 0) << "the test line must cross the free surface";
+      }
+    }
+  }
+}
+
+TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
+  SectionShape sec;  // Wigley section, B 0.5 m, T 0.3 m, D 0.65 m
+  for (int n : {3, 24, 61}) {
+    StripArrays s;
+    StripFlow f;
+    s.n = n;
+    for (int i = 0; i < 64; ++i) {
+      const double x = -2.0 + 4.0 * (i + 0.5) / n;
+      s.rx[i] = x;
+      s.rz[i] = -0.35;
+      s.w[i] = i < n ? 1.0 - std::pow(x / 2.0, 2) : 0.0;
+      s.dx[i] = 2.0 * 4.0 / n;
+      s.a33dx[i] = 80.0 * s.w[i] * s.w[i] * s.dx[i];
+      s.area0[i] = 0.1 * s.w[i];
+      s.bwl0[i] = 0.5 * s.w[i];
+      // Immersions from dry (h < 0) through the draft to above the deck, and both signs of the
+      // relative velocity (the |w_r| w_r damping).
+      f.p_dyn[i] = 1025.0 * 9.81 * (-0.6 + 1.5 * i / n);
+      f.w[i] = 0.3 * std::sin(1.7 * i);
+      f.wt[i] = 0.9 * std::cos(1.3 * i);
+      f.wx[i] = 0.2 * std::sin(0.7 * i);
+      f.wz[i] = -0.2 * std::cos(0.4 * i);
+      f.ut_rest[i] = 0.5 * std::sin(0.9 * i + 0.3);
+    }
+    StripMotion m;
+    m.z = -0.05;
+    m.u = 0.7;
+    m.w = 0.12;
+    m.theta_dot = -0.08;
+    m.cos_theta = std::cos(0.05);
+    m.sin_theta = std::sin(0.05);
+    m.omega_sq = 3.4 * 3.4;
+    m.damping_prefactor = 2.3 * 1025.0 * 9.81 * 9.81 * 4.0 * std::exp(-2 * 3.4 * 3.4 * 0.3 / 9.81) /
+                          (3.4 * 3.4 * 3.4);
+    m.viscous_heave = 0.55;
+    StripForces a, b;
+    strip_forces(sec, s, f, m, a);
+    strip_forces_reference(sec, s, f, m, b);
+    int dry = 0;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(a.fx[i], b.fx[i])) << i;
+      EXPECT_TRUE(same_bits(a.fz[i], b.fz[i])) << i;
+      EXPECT_TRUE(same_bits(a.moment[i], b.moment[i])) << i;
+      EXPECT_TRUE(same_bits(a.dz_dtheta[i], b.dz_dtheta[i])) << i;
+      EXPECT_TRUE(same_bits(a.b33_wr2[i], b.b33_wr2[i])) << i;
+      if (f.p_dyn[i] / (1025.0 * 9.81) - (m.z + s.rz[i]) < 0.0) ++dry;
+    }
+    EXPECT_GT(dry, 0) << "some strips must be dry";
+  }
+}
+
+}  // namespace
+}  // namespace wavecat

@@ -1,7 +1,8 @@
 // The vectorised hull-strip path (RegularWave::strip_sweep + hydro/hull_strips strip_forces) is
-// an optimisation of the scalar one (sweep_two_depths + the reference strip loop): it must give
-// the same numbers bit for bit, including the points that airy_at clamps to the free surface and
-// the strips that are dry or immersed past the draft, and for any strip count (padding lanes).
+// an optimisation of the scalar one (sweep_two_depths + the reference strip loop). The strip
+// forces must be the same bit for bit, and the sweep the same to round-off (its phase recurrence
+// is interleaved four ways), including the points that airy_at clamps to the free surface, the
+// strips that are dry or immersed past the draft, and any strip count (padding lanes).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,13 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+/// |a - b| within 1e-13 of the field's amplitude `scale` (a few ulps per recurrence step over 64
+/// points; a wrong phase step or depth factor is off by O(1)).
+::testing::AssertionResult close(double a, double b, double scale) {
+  if (std::abs(a - b) <= 1e-13 * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " vs " << b << " (amplitude " << scale << ")";
+}
+
 WaveSpec wave(WaveTheory th, double depth) {
   WaveSpec s;
   s.height = 0.30;  // steep (H / lambda = 0.05) so that points near the crest are clamped
@@ -24,7 +32,7 @@ WaveSpec wave(WaveTheory th, double depth) {
   return s;
 }
 
-TEST(StripSweep, EqualsSweepTwoDepthsBitForBitIncludingClampedPoints) {
+TEST(StripSweep, EqualsSweepTwoDepthsToRoundOffIncludingClampedPoints) {
   for (WaveTheory th : {WaveTheory::Airy, WaveTheory::Stokes5}) {
     for (double depth : {10.0, 2000.0}) {  // finite depth and the deep-water branch
       const RegularWave w(wave(th, depth));
@@ -39,12 +47,14 @@ TEST(StripSweep, EqualsSweepTwoDepthsBitForBitIncludingClampedPoints) {
                            [&](int i, const FlowPoint& a, const FlowPoint& b) {
                              ++i_checked;
                              if (za0 + i * dza > w.elevation(x0 + i * dx, t)) ++clamped;
-                             EXPECT_TRUE(same_bits(p[i], scale * a.p_dyn)) << i;
-                             EXPECT_TRUE(same_bits(ww[i], scale * a.w)) << i;
-                             EXPECT_TRUE(same_bits(wt[i], scale * a.wt)) << i;
-                             EXPECT_TRUE(same_bits(wx[i], scale * a.wx)) << i;
-                             EXPECT_TRUE(same_bits(wz[i], scale * a.wz)) << i;
-                             EXPECT_TRUE(same_bits(ut[i], scale * b.ut)) << i;
+                             // amplitudes: rho g H/2 (Pa), omega H/2 (m/s), omega^2 H/2, k omega H/2
+                             const double om = w.omega(), k = w.wavenumber(), A = 0.15;
+                             EXPECT_TRUE(close(p[i], scale * a.p_dyn, 1025 * 9.81 * A)) << i;
+                             EXPECT_TRUE(close(ww[i], scale * a.w, om * A)) << i;
+                             EXPECT_TRUE(close(wt[i], scale * a.wt, om * om * A)) << i;
+                             EXPECT_TRUE(close(wx[i], scale * a.wx, k * om * A)) << i;
+                             EXPECT_TRUE(close(wz[i], scale * a.wz, k * om * A)) << i;
+                             EXPECT_TRUE(close(ut[i], scale * b.ut, om * om * A)) << i;
                            });
         EXPECT_EQ(i_checked, n);
         if (n >= 24) EXPECT_GT(clamped, 0) << "the test line must cross the free surface";

@@ -347,21 +347,42 @@ inline v4d load4(const double* p) {
 }
 inline void store4(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
 
-/// Airy kinematics of four points (airy_at's arithmetic, in its order) from the phase (c, s) and
-/// the depth factors E = exp(k z), F = exp(-k (z + 2h)) of each.
+/// Airy kinematics (airy_at's arithmetic, in its order) of the strip points, four at a time. The
+/// phase (c, s) and the depth factors E = exp(k z), F = exp(-k (z + 2h)) of lane j advance by four
+/// points per iteration (rotation by 4 dtheta, factors exp(4 k dz)): four independent recurrences
+/// instead of one serial chain through all the points, which was latency-bound.
 struct AiryConstants {
-  double den, va, ja, omega, dir, k, kdir, p_lin, scale;
+  double den, va, ja, omega, dir, k, kdir, p_lin, scale, eta_amp, depth;
+  double za0, dza, zb0, dzb;
+  double dc4, ds4, dEa4, dEb4, dFa4, dFb4;  // four-point steps
+  alignas(32) double c1[4], s1[4], Ea[4], Fa[4], Eb[4], Fb[4];  // the first four points
 };
 __attribute__((target_clones("avx2", "default")))
-void airy_strip_kernel(const AiryConstants& K, int n, const double* c, const double* s,
-                       const double* Ea, const double* Fa, const double* Eb, const double* Fb,
-                       double* p_dyn, double* w, double* wt, double* wx, double* wz,
-                       double* ut_b) {
+unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_out, double* p_dyn,
+                                     double* w, double* wt, double* wx, double* wz,
+                                     double* ut_b) {
+  // (Vectors are not passed by value: GCC 12 does not allow that across target clones.)
+  v4d c1 = load4(K.c1), s1 = load4(K.s1), Ea = load4(K.Ea), Fa = load4(K.Fa), Eb = load4(K.Eb),
+      Fb = load4(K.Fb);
+  unsigned long long clamp = 0;
   for (int i = 0; i < n; i += 4) {
-    const v4d c1 = load4(c + i), s1 = load4(s + i);
+    // Points airy_at would clamp (above the local surface, below the bed, an underflowed depth
+    // factor) are flagged for the caller, with their phase and factors.
+    const v4d lane{0.0, 1.0, 2.0, 3.0};
+    const v4d za = K.za0 + (i + lane) * K.dza, zb = K.zb0 + (i + lane) * K.dzb;
+    const v4d eta = K.eta_amp * c1;
+    const v4l bad = (za > eta) | (za < -K.depth) | (Ea <= 0.0) | (zb > eta) | (zb < -K.depth) |
+                    (Eb <= 0.0);
+    for (int j = 0; j < 4; ++j)
+      if (bad[j]) clamp |= 1ull << (i + j);
+    store4(cs_out + 6 * i, c1);
+    store4(cs_out + 6 * i + 4, s1);
+    store4(cs_out + 6 * i + 8, Ea);
+    store4(cs_out + 6 * i + 12, Fa);
+    store4(cs_out + 6 * i + 16, Eb);
+    store4(cs_out + 6 * i + 20, Fb);
     {
-      const v4d ch = (load4(Ea + i) + load4(Fa + i)) * K.den;
-      const v4d sh = (load4(Ea + i) - load4(Fa + i)) * K.den;
+      const v4d ch = (Ea + Fa) * K.den, sh = (Ea - Fa) * K.den;
       const v4d W = K.va * sh * s1;
       const v4d Uth = -(K.ja * ch * s1), Wth = K.ja * sh * c1;
       store4(w + i, K.scale * W);
@@ -371,11 +392,19 @@ void airy_strip_kernel(const AiryConstants& K, int n, const double* c, const dou
       store4(p_dyn + i, K.scale * (K.p_lin * ch * c1));
     }
     {
-      const v4d ch = (load4(Eb + i) + load4(Fb + i)) * K.den;
+      const v4d ch = (Eb + Fb) * K.den;
       const v4d Uth = -(K.ja * ch * s1);
       store4(ut_b + i, K.scale * (-K.omega * K.dir * Uth));
     }
+    const v4d cn = c1 * K.dc4 - s1 * K.ds4;
+    s1 = s1 * K.dc4 + c1 * K.ds4;
+    c1 = cn;
+    Ea *= K.dEa4;
+    Eb *= K.dEb4;
+    Fa *= K.dFa4;
+    Fb *= K.dFb4;
   }
+  return clamp;
 }
 }  // namespace
 
@@ -397,11 +426,11 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
                      });
     return;
   }
-  // The recurrences of sweep_two_depths; points where airy_at would clamp (above the local
-  // surface, below the bed, or an underflowed depth factor) are recomputed by airy_at itself.
+  // The phase and depth factors of the first four points by sweep_two_depths' recurrence, then
+  // four interleaved recurrences of four-point steps (airy_strip_kernel). Flagged points are
+  // recomputed by airy_at itself.
   constexpr int N = 64;
   if (n4 > N) throw std::invalid_argument("strip_sweep: at most 64 points");
-  alignas(32) double c[N], s[N], Ea[N], Fa[N], Eb[N], Fb[N];
   const double th0 = kdir_ * x0 - phase0_ - omega_ * t, dth = kdir_ * dx;
   double cc, ss, dc, ds;
   fast_sincos(th0, ss, cc);
@@ -410,40 +439,37 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
   const double dEa = std::exp(k_ * dza), dEb = std::exp(k_ * dzb);
   double fa = deep_ ? 0.0 : q_ / ea, fb = deep_ ? 0.0 : q_ / eb;
   const double dFa = deep_ ? 1.0 : 1.0 / dEa, dFb = deep_ ? 1.0 : 1.0 / dEb;
-  unsigned long long clamp_mask = 0;
-  for (int i = 0; i < n; ++i) {
-    c[i] = cc;
-    s[i] = ss;
-    Ea[i] = ea;
-    Eb[i] = eb;
-    Fa[i] = fa;
-    Fb[i] = fb;
-    const double eta = eta_amp_[1] * cc;
-    const double za = za0 + i * dza, zb = zb0 + i * dzb;
-    if (za > eta || za < -spec_.depth || ea <= 0.0 || zb > eta || zb < -spec_.depth || eb <= 0.0)
-      clamp_mask |= 1ull << i;
+  AiryConstants K{den_[1], vel_amp_[1], jvel_amp_[1], omega_, dir_, k_, kdir_, p_lin_, scale,
+                  eta_amp_[1], spec_.depth, za0, dza, zb0, dzb, 0, 0, 0, 0, 0, 0, {}, {}, {}, {},
+                  {}, {}};
+  for (int j = 0; j < 4; ++j) {
+    K.c1[j] = cc; K.s1[j] = ss; K.Ea[j] = ea; K.Fa[j] = fa; K.Eb[j] = eb; K.Fb[j] = fb;
     const double cn = cc * dc - ss * ds;
     ss = ss * dc + cc * ds;
     cc = cn;
-    ea *= dEa;
-    eb *= dEb;
-    fa *= dFa;
-    fb *= dFb;
+    ea *= dEa; eb *= dEb; fa *= dFa; fb *= dFb;
   }
-  for (int i = n; i < n4; ++i) c[i] = s[i] = Ea[i] = Fa[i] = Eb[i] = Fb[i] = 0.0;
-  const AiryConstants K{den_[1], vel_amp_[1], jvel_amp_[1], omega_, dir_, k_, kdir_, p_lin_, scale};
-  airy_strip_kernel(K, n4, c, s, Ea, Fa, Eb, Fb, p_dyn, w, wt, wx, wz, ut_b);
-  while (clamp_mask) {
-    const int i = __builtin_ctzll(clamp_mask);
-    clamp_mask &= clamp_mask - 1;
-    const FlowPoint a = airy_at(c[i], s[i], za0 + i * dza, Ea[i], Fa[i]);
-    const FlowPoint b = airy_at(c[i], s[i], zb0 + i * dzb, Eb[i], Fb[i]);
-    p_dyn[i] = scale * a.p_dyn;
-    w[i] = scale * a.w;
-    wt[i] = scale * a.wt;
-    wx[i] = scale * a.wx;
-    wz[i] = scale * a.wz;
-    ut_b[i] = scale * b.ut;
+  fast_sincos(4.0 * dth, K.ds4, K.dc4);
+  K.dEa4 = std::exp(4.0 * k_ * dza);
+  K.dEb4 = std::exp(4.0 * k_ * dzb);
+  K.dFa4 = deep_ ? 1.0 : 1.0 / K.dEa4;
+  K.dFb4 = deep_ ? 1.0 : 1.0 / K.dEb4;
+  alignas(32) double cs[6 * N];  // per block of four: c, s, Ea, Fa, Eb, Fb
+  unsigned long long clamp =
+      airy_strip_kernel(K, n4, cs, p_dyn, w, wt, wx, wz, ut_b);
+  clamp &= n >= 64 ? ~0ull : (1ull << n) - 1;  // padding lanes are ignored
+  while (clamp) {
+    const int i = __builtin_ctzll(clamp);
+    clamp &= clamp - 1;
+    const double* b = cs + 6 * (i & ~3) + (i & 3);
+    const FlowPoint pa = airy_at(b[0], b[4], za0 + i * dza, b[8], b[12]);
+    const FlowPoint pb = airy_at(b[0], b[4], zb0 + i * dzb, b[16], b[20]);
+    p_dyn[i] = scale * pa.p_dyn;
+    w[i] = scale * pa.w;
+    wt[i] = scale * pa.wt;
+    wx[i] = scale * pa.wx;
+    wz[i] = scale * pa.wz;
+    ut_b[i] = scale * pb.ut;
   }
 }
 

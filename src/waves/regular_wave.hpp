@@ -95,9 +95,10 @@ class RegularWave {
   /// dynamic pressure, vertical velocity and its time and x/z derivatives, and at
   /// (x0 + i dx, zb0 + i dzb) du/dt, each times `scale` (the wave ramp), for i = 0..n-1 and up to
   /// the next multiple of 4 (padding: finite values, ignored). Same values as sweep_two_depths
-  /// times scale, bit for bit: the phase and depth factors advance by the same recurrence, and
-  /// the Airy kinematics of four points at a time do the same operations as airy_at. Stokes 5th
-  /// order goes through sweep_two_depths. The arrays must hold n rounded up to a multiple of 4.
+  /// times scale to round-off (the Airy kinematics of four points at a time do airy_at's
+  /// operations, but the phase and depth factors advance four points per step, in four
+  /// interleaved recurrences; tests/test_hull_strips.cpp bounds the difference). Stokes 5th order
+  /// goes through sweep_two_depths. The arrays must hold n rounded up to a multiple of 4.
   void strip_sweep(double x0, double dx, double za0, double dza, double zb0, double dzb, int n,
                    double t, double scale, double* p_dyn, double* w, double* wt, double* wx,
                    double* wz, double* ut_b) const;

@@ -449,11 +449,15 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
     cc = cn;
     ea *= dEa; eb *= dEb; fa *= dFa; fb *= dFb;
   }
-  fast_sincos(4.0 * dth, K.ds4, K.dc4);
-  K.dEa4 = std::exp(4.0 * k_ * dza);
-  K.dEb4 = std::exp(4.0 * k_ * dzb);
-  K.dFa4 = deep_ ? 1.0 : 1.0 / K.dEa4;
-  K.dFb4 = deep_ ? 1.0 : 1.0 / K.dEb4;
+  // Four-point steps by squaring the one-point steps twice (no further sin/cos or exp).
+  const double dc2 = dc * dc - ds * ds, ds2 = 2.0 * dc * ds;
+  K.dc4 = dc2 * dc2 - ds2 * ds2;
+  K.ds4 = 2.0 * dc2 * ds2;
+  auto pow4 = [](double x) { const double x2 = x * x; return x2 * x2; };
+  K.dEa4 = pow4(dEa);
+  K.dEb4 = pow4(dEb);
+  K.dFa4 = pow4(dFa);
+  K.dFb4 = pow4(dFb);
   alignas(32) double cs[6 * N];  // per block of four: c, s, Ea, Fa, Eb, Fb
   unsigned long long clamp =
       airy_strip_kernel(K, n4, cs, p_dyn, w, wt, wx, wz, ut_b);

@@ -7,7 +7,7 @@ namespace wavecat {
 
 double waterline_factor(double x, double length, double p) {
   const double u = std::min(1.0, std::abs(2.0 * x / length));
-  return 1.0 - std::pow(u, p);
+  return 1.0 - (p == 2.0 ? u * u : std::pow(u, p));  // Wigley fast path
 }
 
 double section_girth(const SectionShape& s, double w, double h) {
@@ -19,7 +19,9 @@ double section_girth(const SectionShape& s, double w, double h) {
   for (int i = 1; i <= N; ++i) {
     const double z = h * i / N;
     const double b = 0.5 * section_breadth(s, w, z);
-    girth += std::hypot(b - prev_b, z - prev_z);
+    // (sqrt, not hypot: segments of centimetres cannot overflow, and glibc's hypot took half of
+    // build_model's time)
+    girth += std::sqrt((b - prev_b) * (b - prev_b) + (z - prev_z) * (z - prev_z));
     prev_b = b;
     prev_z = z;
   }

@@ -115,11 +115,12 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   {
     const int N = 2000;
     double bf = 0.0;
+    double y1 = 0.5 * h.beam * waterline_factor(0.0, L, h.waterline_exponent);
     for (int i = 0; i < N; ++i) {
       const double x0 = 0.5 * L * i / N, x1 = 0.5 * L * (i + 1) / N;
-      const double y0 = 0.5 * h.beam * waterline_factor(x0, L, h.waterline_exponent);
-      const double y1 = 0.5 * h.beam * waterline_factor(x1, L, h.waterline_exponent);
-      const double dy = std::abs(y1 - y0), dl = std::hypot(x1 - x0, dy);
+      const double y0 = y1;  // the previous segment's end (one pow per node, not two)
+      y1 = 0.5 * h.beam * waterline_factor(x1, L, h.waterline_exponent);
+      const double dy = std::abs(y1 - y0), dl = std::sqrt((x1 - x0) * (x1 - x0) + dy * dy);
       if (dl > 0) bf += (dy / dl) * (dy / dl) * dy;
     }
     m.bluntness = 2.0 * bf / h.beam;

@@ -191,56 +191,75 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double foil_fx[2] = {0, 0};
   Vec3 foil_jn[2];
   double alpha_out[2] = {0, 0};
+  // Written in scalars like the hull strips (Eigen 2-vector temporaries stalled on
+  // store-forwarding). Body-frame points of a foil lie on its chord line, r = (x, 0), so with
+  // c = cos theta, s = sin theta: R r = (c x, -s x), dp/dtheta = R' r = (-s x, -c x); the chord
+  // direction is (c, -s) and the normal (s, c) (multibody/planar.hpp).
   for (int i = 0; i < 2; ++i) {
     const FoilBody& fb = m.foils[i];
     const int o = 3 * (i + 1);
-    const Vec3 qf = s.q.segment<3>(o), vf = s.qd.segment<3>(o);
-    const Rot2 Rf(qf[2]);
+    const double qx = s.q[o], qz = s.q[o + 1], th = s.q[o + 2];
+    const double vx = s.qd[o], vz = s.qd[o + 1], thd = s.qd[o + 2];
+    const Rot2 Rf(th);
     body_rot[i + 1] = Rf;
-    const Vec2 n = Rf.normal(), ec = Rf.chord();
-    Mat3& Mf = M[i + 1];
-    Mf.setZero();
-    Mf.diagonal() << fb.mass, fb.mass, fb.inertia;
-    Vec3 ff(0.0, -fb.mass * g, 0.0);
+    const double c = Rf.c, sn = Rf.s;
+    const double ecx = c, ecz = -sn, nx = sn, nz = c;  // chord and normal, earth frame
+    // A chord point x: position, velocity, dp/dtheta.
+    struct ChordPoint { double px, pz, vx, vz, dpx, dpz; };
+    auto chord_point = [&](double x) {
+      const double dpx = -sn * x, dpz = -c * x;
+      return ChordPoint{qx + c * x, qz - sn * x, vx + thd * dpx, vz + thd * dpz, dpx, dpz};
+    };
+    double ffx = 0.0, ffz = -fb.mass * g, fft = 0.0;
     // Buoyancy at the section centroid.
-    ff += generalized_force(Vec2(0.0, rho * g * fb.volume), Rf.dapply(Vec2(fb.x_centroid, 0.0)));
+    {
+      const double B = rho * g * fb.volume;
+      ffz += B;
+      fft += (-c * fb.x_centroid) * B;
+    }
 
     // Non-circulatory (added-mass) forces: Kirchhoff's equations in the relative flow, with the
     // added-mass tensor diag(0, m33) and m55 about the mid-chord. The q''-terms go to the mass
     // matrix; what is left are the fluid-acceleration and the velocity-product (Kirchhoff) terms.
-    const PointKinematics pm = point_kinematics(qf, vf, Rf, Vec2(fb.x_mid, 0.0));
-    const PointKinematics p3 = point_kinematics(qf, vf, Rf, Vec2(fb.x_threequarter, 0.0));
+    const ChordPoint pm = chord_point(fb.x_mid), p3 = chord_point(fb.x_threequarter);
     // Flow at the mid-chord (added mass) and the 3/4 chord (circulation): one line evaluation.
     FlowPoint fm, f3;
     if (waves) {
-      FlowPoint two[2];
-      m.wave.flow_line(pm.p[0], pm.p[1], p3.p[0] - pm.p[0], p3.p[1] - pm.p[1], 2, t, two);
-      fm = scale_flow(two[0], ramp);
-      f3 = scale_flow(two[1], ramp);
+      m.wave.sweep_line(pm.px, pm.pz, p3.px - pm.px, p3.pz - pm.pz, 2, t,
+                        [&](int k, const FlowPoint& fl) { (k == 0 ? fm : f3) = scale_flow(fl, ramp); });
     }
-    const Vec2 vrel = pm.v - Vec2(fm.u, fm.w);
-    const double vs = ec.dot(vrel), vn = n.dot(vrel);
-    const Vec2 Du = path_derivative(fm, pm.v);
-    const double thd = vf[2];
+    const double vrx = pm.vx - fm.u, vrz = pm.vz - fm.w;
+    const double vs = ecx * vrx + ecz * vrz, vn = nx * vrx + nz * vrz;
+    // Material derivative of the flow velocity along the mid-chord's path.
+    const double Dux = fm.ut + pm.vx * fm.ux + pm.vz * fm.uz;
+    const double Duz = fm.wt + pm.vx * fm.wx + pm.vz * fm.wz;
     const double Fs = -fb.m33 * thd * vn;
-    const double Fn = fb.m33 * (n.dot(Du) - thd * vs);
-    Vec2 Fnc = Fs * ec + Fn * n;
-    Fnc += rho * fb.volume * Du;  // Froude-Krylov on the foil's own volume
-    ff += generalized_force(Fnc, pm.dp_dtheta);
-    foil_fx[i] += Fnc[0];
-    const Vec3 jn(n[0], n[1], n.dot(pm.dp_dtheta));
-    foil_jn[i] = jn;
-    Mf.noalias() += fb.m33 * jn * jn.transpose();
-    Mf(2, 2) += fb.m55;
+    const double Fn = fb.m33 * ((nx * Dux + nz * Duz) - thd * vs);
+    const double rV = rho * fb.volume;  // Froude-Krylov on the foil's own volume
+    const double Fncx = Fs * ecx + Fn * nx + rV * Dux;
+    const double Fncz = Fs * ecz + Fn * nz + rV * Duz;
+    ffx += Fncx;
+    ffz += Fncz;
+    fft += pm.dpx * Fncx + pm.dpz * Fncz;
+    foil_fx[i] += Fncx;
+    // Added mass m33 along the normal at the mid-chord: m33 jn jn^T with jn = (n, n . dp/dtheta).
+    const double jn[3] = {nx, nz, nx * pm.dpx + nz * pm.dpz};
+    foil_jn[i] = Vec3(jn[0], jn[1], jn[2]);
+    Mat3& Mf = M[i + 1];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) Mf(r, k) = fb.m33 * jn[r] * jn[k];
+    Mf(0, 0) += fb.mass;
+    Mf(1, 1) += fb.mass;
+    Mf(2, 2) += fb.inertia + fb.m55;
 
     if (m.switches.foil_circulatory) {
       // Quasi-steady circulatory force: inflow at the 3/4-chord point (Pistolesi), force at c/4.
       // The polar's moment already contains the potential-flow (Munk) moment of the steady
       // flow, so Kirchhoff's Munk term is not added here (it would be counted twice).
-      const Vec2 W = Vec2(f3.u, f3.w) - p3.v;  // water relative to the foil
-      const FoilForce F = circulatory_force(W[0], W[1], ec[0], ec[1], fb.area, fb.chord, rho, fb.polar);
+      const double Wx = f3.u - p3.vx, Wz = f3.w - p3.vz;  // water relative to the foil
+      const FoilForce F = circulatory_force(Wx, Wz, ecx, ecz, fb.area, fb.chord, rho, fb.polar);
       alpha_out[i] = F.alpha;
-      Vec2 Fc(F.fx, F.fz);
+      double Fcx = F.fx, Fcz = F.fz;
       const double beta = cf.foil_unsteady;
       if (beta > 0.0) {
         // Wagner/Jones lag of the circulation; U floored so the lag stays finite at rest.
@@ -249,7 +268,8 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
         const double x1 = s.aero[2 * i], x2 = s.aero[2 * i + 1];
         const double cl_lag = (1.0 - WJ::A1 - WJ::A2) * F.cl + w * (WJ::A1 * WJ::b1 * x1 + WJ::A2 * WJ::b2 * x2);
         const double dcl = beta * (cl_lag - F.cl);
-        Fc += dcl * Vec2(F.lx, F.lz);
+        Fcx += dcl * F.lx;
+        Fcz += dcl * F.lz;
         if (aero_rate) {
           (*aero_rate)[2 * i] = -WJ::b1 * w * x1 + F.cl;
           (*aero_rate)[2 * i + 1] = -WJ::b2 * w * x2 + F.cl;
@@ -261,37 +281,43 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
         // SeparationLag); the static separation point is read at the lagged angle.
         const double fsep = s.aero[4 + i], alpha_p = s.aero[6 + i];
         const double fs_lag = fb.polar.table ? (*fb.polar.table)(alpha_p).separation : F.separation;
-        Fc += ds * SeparationLag::lift_increment(F.cl_attached, fsep, F.separation, F.alpha) *
-              Vec2(F.lx, F.lz);
+        const double dl = ds * SeparationLag::lift_increment(F.cl_attached, fsep, F.separation, F.alpha);
+        Fcx += dl * F.lx;
+        Fcz += dl * F.lz;
         if (aero_rate) {
           (*aero_rate)[4 + i] = SeparationLag::rate(fsep, fs_lag, F.speed, fb.chord, cf.foil_stall_lag);
           (*aero_rate)[6 + i] = SeparationLag::angle_rate(alpha_p, F.alpha, F.speed, fb.chord);
         }
       }
-      ff += generalized_force(Fc, Rf.dapply(Vec2(fb.x_quarter, 0.0)));
-      ff[2] += F.moment;
+      // At the quarter chord: dp/dtheta = (-s x_q, -c x_q).
+      ffx += Fcx;
+      ffz += Fcz;
+      fft += (-sn * fb.x_quarter) * Fcx + (-c * fb.x_quarter) * Fcz;
+      fft += F.moment;
       // Non-circulatory pitch damping of Theodorsen's theory, -pi rho b^3 U/2 alpha-dot about the
       // mid-chord (= -m33 U c/4 theta-dot). The 3/4-chord inflow puts +m33 U c/4 theta-dot into the
       // circulatory moment; without this term the quasi-steady model is an energy source (a free
       // boat in still water, started at 1 m/s, accelerated itself to 2 m/s by foil flutter).
       // With it, circulatory + non-circulatory forces equal Theodorsen's with C(k) = 1.
-      ff[2] += -fb.m33 * vs * 0.25 * fb.chord * thd;
-      foil_fx[i] += Fc[0];
+      fft += -fb.m33 * vs * 0.25 * fb.chord * thd;
+      foil_fx[i] += Fcx;
     } else {
-      ff[2] += fb.m33 * vs * vn;  // Munk moment of the pure potential (no-lift) flow
+      fft += fb.m33 * vs * vn;  // Munk moment of the pure potential (no-lift) flow
     }
 
     // Hinge spring, damper and soft stops (generalized forces on the relative angle).
-    const double phi = qf[2] - qh[2], phid = vf[2] - vh[2];
+    const double phi = th - qh[2], phid = thd - vh[2];
     double tau = -fb.stiffness * (phi - fb.neutral) - fb.damping * phid;
     const double over = std::abs(phi) - fb.stop_angle;
     if (over > 0.0) {
       const double sg = phi > 0 ? 1.0 : -1.0;
       tau -= sg * fb.stop_stiffness * over + fb.stop_damping * std::min(1.0, over / 0.02) * phid;
     }
-    ff[2] += tau;
+    fft += tau;
     fh[2] -= tau;
-    f.segment<3>(o) = ff;
+    f[o] = ffx;
+    f[o + 1] = ffz;
+    f[o + 2] = fft;
     if (out) out->phi[i] = phi;
   }
   // Towing carriage: F = -K (u - U_tow); K/M = 30 /s keeps RK4 stable up to dt = 0.09 s.

@@ -260,29 +260,72 @@ class HingedSystem {
   /// projection of velocities onto the constraint manifold. Returns the final |C|_inf.
   double project(VecQ& q, VecQ& qd, const VecQ& inv_mass, double tol = 1e-13,
                  int max_iter = 8) const {
-    MatCQ Cq;
+    // The products with C_q and W C_q^T (W = diag(inv_mass)) from the hinge ends, as in solve.
     Rotations R = rotations(q);
     VecC C = residual(q, R);
     for (int it = 0; it < max_iter && C.cwiseAbs().maxCoeff() > tol; ++it) {
-      jacobian(q, qd, Cq, nullptr, &R);
-      const Eigen::Matrix<double, NQ, NC> WCt = inv_mass.asDiagonal() * Cq.transpose();
-      const MatCC S = Cq * WCt;
+      const Ends ends = hinge_ends(R);
       VecC x = C;
-      if (!cholesky_solve(S, x)) break;  // singular: leave q, the residual check reports it
-      const VecQ dq = -WCt * x;
+      if (!cholesky_solve(weighted_schur(ends, inv_mass), x)) break;  // singular: leave q, the
+                                                                       // residual check reports it
+      VecQ dq = VecQ::Zero();
+      add_weighted_transpose(ends, inv_mass, x, -1.0, dq);
       q += dq;
       R = rotations(q);
       C = residual(q, R);
       if (dq.cwiseAbs().maxCoeff() < tol) break;
     }
-    jacobian(q, qd, Cq, nullptr, &R);
-    const Eigen::Matrix<double, NQ, NC> WCt = inv_mass.asDiagonal() * Cq.transpose();
-    VecC x = Cq * qd;
+    const Ends ends = hinge_ends(R);
+    VecC x;
+    for (int h = 0; h < NH; ++h) {  // C_q q'
+      x[2 * h] = x[2 * h + 1] = 0.0;
+      for (int e = 0; e < 2; ++e) {
+        const End& E = ends[h][e];
+        const int o = 3 * E.body;
+        x[2 * h] += E.sign * (qd[o] + E.dx * qd[o + 2]);
+        x[2 * h + 1] += E.sign * (qd[o + 1] + E.dz * qd[o + 2]);
+      }
+    }
     // A singular system leaves the velocities unprojected: report it as an infinite residual so
     // the caller's constraint check stops the run instead of carrying on silently.
-    if (!cholesky_solve(Cq * WCt, x)) return std::numeric_limits<double>::infinity();
-    qd -= WCt * x;
+    if (!cholesky_solve(weighted_schur(ends, inv_mass), x))
+      return std::numeric_limits<double>::infinity();
+    add_weighted_transpose(ends, inv_mass, x, -1.0, qd);
     return C.cwiseAbs().maxCoeff();
+  }
+
+ private:
+  /// S = C_q W C_q^T for W = diag(w): hinge blocks
+  /// S_hk = sum over shared bodies of s_h s_k [w0 + w2 dx_h dx_k, w2 dx_h dz_k; w2 dz_h dx_k, w1 + w2 dz_h dz_k].
+  static MatCC weighted_schur(const Ends& ends, const VecQ& w) {
+    MatCC S = MatCC::Zero();
+    for (int h = 0; h < NH; ++h)
+      for (int e = 0; e < 2; ++e)
+        for (int k = 0; k < NH; ++k)
+          for (int e2 = 0; e2 < 2; ++e2) {
+            const End &A = ends[h][e], &B = ends[k][e2];
+            if (A.body != B.body) continue;
+            const int o = 3 * A.body;
+            const double ss = A.sign * B.sign, w2 = w[o + 2];
+            S(2 * h, 2 * k) += ss * (w[o] + w2 * A.dx * B.dx);
+            S(2 * h, 2 * k + 1) += ss * (w2 * A.dx * B.dz);
+            S(2 * h + 1, 2 * k) += ss * (w2 * A.dz * B.dx);
+            S(2 * h + 1, 2 * k + 1) += ss * (w[o + 1] + w2 * A.dz * B.dz);
+          }
+    return S;
+  }
+  /// v += a W C_q^T x.
+  static void add_weighted_transpose(const Ends& ends, const VecQ& w, const VecC& x, double a,
+                                     VecQ& v) {
+    for (int h = 0; h < NH; ++h)
+      for (int e = 0; e < 2; ++e) {
+        const End& E = ends[h][e];
+        const int o = 3 * E.body;
+        const double sx0 = a * E.sign * x[2 * h], sx1 = a * E.sign * x[2 * h + 1];
+        v[o] += w[o] * sx0;
+        v[o + 1] += w[o + 1] * sx1;
+        v[o + 2] += w[o + 2] * (E.dx * sx0 + E.dz * sx1);
+      }
   }
 };
 

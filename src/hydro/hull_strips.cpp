@@ -62,22 +62,29 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
 
 /// Four strips at a time, written with GCC vector extensions (the auto-vectoriser gave up on the
 /// selects): 4 x double is one AVX2 register, or two SSE2 ones in the baseline build.
+// The 4 x double helpers are always inlined, so the note that such vectors are passed
+// differently with and without AVX (-Wpsabi) concerns no call that exists.
+#pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
 constexpr int kLanes = 4;
 static_assert(kMaxStrips % kLanes == 0, "strip arrays are padded to whole vectors");
 
-inline v4d load(const double* p) {
+__attribute__((always_inline)) inline v4d load(const double* p) {
   v4d v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
-inline v4d splat(double x) { return v4d{x, x, x, x}; }
-inline v4d select(v4l mask, v4d a, v4d b) { return mask ? a : b; }
+__attribute__((always_inline)) inline void store(double* p, v4d v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+__attribute__((always_inline)) inline v4d splat(double x) { return v4d{x, x, x, x}; }
+__attribute__((always_inline)) inline v4d select(v4l mask, v4d a, v4d b) {
+  return mask ? a : b;
+}
 
 /// sin_quadrant on four lanes (the same polynomial, the same operation order).
-inline v4d sin_quadrant4(v4d x) {
+__attribute__((always_inline)) inline v4d sin_quadrant4(v4d x) {
   const v4d x2 = x * x;
   return x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
          x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0)))))));

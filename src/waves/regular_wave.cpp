@@ -338,14 +338,19 @@ FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclampe
 namespace wavecat {
 
 namespace {
+// The 4 x double helpers are always inlined, so the note that such vectors are passed
+// differently with and without AVX (-Wpsabi) concerns no call that exists.
+#pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
-inline v4d load4(const double* p) {
+__attribute__((always_inline)) inline v4d load4(const double* p) {
   v4d v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store4(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
+__attribute__((always_inline)) inline void store4(double* p, v4d v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
 
 /// Airy kinematics (airy_at's arithmetic, in its order) of the strip points, four at a time. The
 /// phase (c, s) and the depth factors E = exp(k z), F = exp(-k (z + 2h)) of lane j advance by four

@@ -8,7 +8,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/simd.hpp"
 #include "hydro/hull_strips.hpp"
+#include "sim/forecast.hpp"
+#include "vessel/vessel_io.hpp"
 #include "waves/regular_wave.hpp"
 
 namespace wavecat {
@@ -112,6 +115,42 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
     }
     EXPECT_GT(dry, 0) << "some strips must be dry";
   }
+}
+
+// The AVX2 kernels and their scalar fallbacks (CPUs without AVX2) give the same numbers bit for
+// bit: the sweep arrays directly, and a whole forecast (determinism across machines).
+TEST(StripSweep, ScalarFallbackEqualsAvx2KernelBitForBit) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU: only the fallback runs";
+  const RegularWave w(wave(WaveTheory::Airy, 10.0));
+  const int n = 24;
+  alignas(64) double a[6][64], b[6][64];
+  simd::enable_avx2(true);
+  w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, a[0], a[1], a[2],
+                a[3], a[4], a[5]);
+  simd::enable_avx2(false);
+  w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, b[0], b[1], b[2],
+                b[3], b[4], b[5]);
+  simd::enable_avx2(true);
+  for (int k = 0; k < 6; ++k)
+    for (int i = 0; i < n; ++i) EXPECT_TRUE(same_bits(a[k][i], b[k][i])) << k << " " << i;
+}
+
+TEST(StripForces, ForecastIsBitIdenticalWithAndWithoutAvx2) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU: only the fallback runs";
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.25;
+  cs.wave.wavelength = 8.0;
+  simd::enable_avx2(true);
+  const Summary a = forecast(cs).summary;
+  simd::enable_avx2(false);
+  const Summary b = forecast(cs).summary;
+  simd::enable_avx2(true);
+  EXPECT_TRUE(same_bits(a.velocity_mean, b.velocity_mean)) << a.velocity_mean << " " << b.velocity_mean;
+  EXPECT_TRUE(same_bits(a.thrust_total_mean, b.thrust_total_mean));
+  EXPECT_TRUE(same_bits(a.hull_resistance_mean, b.hull_resistance_mean));
+  EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "hydro/hull_strips.hpp"
 
+#include "core/simd.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -61,7 +63,9 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
 }
 
 /// Four strips at a time, written with GCC vector extensions (the auto-vectoriser gave up on the
-/// selects): 4 x double is one AVX2 register, or two SSE2 ones in the baseline build.
+/// selects): 4 x double is one AVX2 register. Compiled for AVX2 only and used where the CPU has
+/// it: lowered to SSE2, the 64-bit lane masks are scalarised and the kernel was slower than
+/// strip_loop (the session-4 measurement: 10.4 against 5.8 ms per forecast).
 // The 4 x double helpers are always inlined, so the note that such vectors are passed
 // differently with and without AVX (-Wpsabi) concerns no call that exists.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -93,7 +97,7 @@ __attribute__((always_inline)) inline v4d sin_quadrant4(v4d x) {
 /// strip_loop for the Wigley section (n = 2) on four strips at a time: the
 /// same operations in the same order on every lane, with section_area's branches as selects
 /// (h <= 0 gives exactly 0 through r = 1, and dry or zero-breadth strips are masked to 0).
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target("avx2")))
 void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
                    const StripMotion& m, StripForces& out) {
   const v4d hc = splat(m.cos_theta), hs = splat(m.sin_theta), thd = splat(m.theta_dot);
@@ -148,8 +152,8 @@ void strip_forces_reference(const SectionShape& sec, const StripArrays& s, const
 
 void strip_forces(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
                   const StripMotion& m, StripForces& out) {
-  if (sec.n == 2.0) wigley_strips(sec, s, f, m, out);
-  else strip_loop(sec, s, f, m, out);
+  if (sec.n == 2.0 && simd::avx2()) wigley_strips(sec, s, f, m, out);
+  else strip_loop(sec, s, f, m, out);  // the same numbers, bit for bit (tests/test_hull_strips.cpp)
 }
 
 }  // namespace wavecat

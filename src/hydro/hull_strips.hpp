@@ -5,10 +5,10 @@
 // hydrostatic + Froude-Krylov heave force, the added-mass, radiation and viscous heave forces and
 // the linear Froude-Krylov surge force (the physics is documented at each line of the .cpp). The
 // strips are independent of each other, so the kernel works on structure-of-arrays inputs and
-// outputs and is compiled for AVX2 as well as the x86-64 baseline (chosen at load time): ~2x
-// faster than the former per-strip loop over Eigen 2-vectors. The lanes do exactly the scalar
-// operations in the same order, and the sums over strips are left to the caller in strip order,
-// so the result does not depend on which version runs.
+// outputs; where the CPU has AVX2 it runs four strips per instruction (~2x faster than the
+// scalar loop, which is the fallback). The lanes do exactly the scalar operations in the same
+// order, and the sums over strips are left to the caller in strip order, so the result does not
+// depend on which version runs.
 //
 // Frames and signs (multibody/planar.hpp): earth x forward, z up; hull pitch theta positive bow
 // down; forces on the hull in the earth frame, N; generalized pitch moment about the hull CG, N m.

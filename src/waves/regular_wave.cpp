@@ -38,6 +38,8 @@
 // angle-addition recurrence.  flow() costs one sin/cos pair, one exp and one division.
 #include "waves/regular_wave.hpp"
 
+#include "core/simd.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -362,11 +364,10 @@ struct AiryConstants {
   double dc4, ds4, dEa4, dEb4, dFa4, dFb4;  // four-point steps
   alignas(32) double c1[4], s1[4], Ea[4], Fa[4], Eb[4], Fb[4];  // the first four points
 };
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target("avx2")))
 unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_out, double* p_dyn,
                                      double* w, double* wt, double* wx, double* wz,
                                      double* ut_b) {
-  // (Vectors are not passed by value: GCC 12 does not allow that across target clones.)
   v4d c1 = load4(K.c1), s1 = load4(K.s1), Ea = load4(K.Ea), Fa = load4(K.Fa), Eb = load4(K.Eb),
       Fb = load4(K.Fb);
   unsigned long long clamp = 0;
@@ -408,6 +409,53 @@ unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_o
     Eb *= K.dEb4;
     Fa *= K.dFa4;
     Fb *= K.dFb4;
+  }
+  return clamp;
+}
+
+/// airy_strip_kernel without AVX2: the same operations lane by lane (bit-identical results).
+unsigned long long airy_strip_scalar(const AiryConstants& K, int n, double* cs_out, double* p_dyn,
+                                     double* w, double* wt, double* wx, double* wz,
+                                     double* ut_b) {
+  double c1[4], s1[4], Ea[4], Fa[4], Eb[4], Fb[4];
+  for (int j = 0; j < 4; ++j) {
+    c1[j] = K.c1[j]; s1[j] = K.s1[j]; Ea[j] = K.Ea[j]; Fa[j] = K.Fa[j]; Eb[j] = K.Eb[j];
+    Fb[j] = K.Fb[j];
+  }
+  unsigned long long clamp = 0;
+  for (int i = 0; i < n; i += 4) {
+    for (int j = 0; j < 4; ++j) {
+      const double lane = j;
+      const double za = K.za0 + (i + lane) * K.dza, zb = K.zb0 + (i + lane) * K.dzb;
+      const double eta = K.eta_amp * c1[j];
+      if ((za > eta) | (za < -K.depth) | (Ea[j] <= 0.0) | (zb > eta) | (zb < -K.depth) |
+          (Eb[j] <= 0.0))
+        clamp |= 1ull << (i + j);
+      double* cs = cs_out + 6 * i + j;
+      cs[0] = c1[j]; cs[4] = s1[j]; cs[8] = Ea[j]; cs[12] = Fa[j]; cs[16] = Eb[j]; cs[20] = Fb[j];
+      {
+        const double ch = (Ea[j] + Fa[j]) * K.den, sh = (Ea[j] - Fa[j]) * K.den;
+        const double W = K.va * sh * s1[j];
+        const double Uth = -(K.ja * ch * s1[j]), Wth = K.ja * sh * c1[j];
+        w[i + j] = K.scale * W;
+        wt[i + j] = K.scale * (-K.omega * Wth);
+        wx[i + j] = K.scale * (K.kdir * Wth);
+        wz[i + j] = K.scale * (-K.k * Uth);
+        p_dyn[i + j] = K.scale * (K.p_lin * ch * c1[j]);
+      }
+      {
+        const double ch = (Eb[j] + Fb[j]) * K.den;
+        const double Uth = -(K.ja * ch * s1[j]);
+        ut_b[i + j] = K.scale * (-K.omega * K.dir * Uth);
+      }
+      const double cn = c1[j] * K.dc4 - s1[j] * K.ds4;
+      s1[j] = s1[j] * K.dc4 + c1[j] * K.ds4;
+      c1[j] = cn;
+      Ea[j] *= K.dEa4;
+      Eb[j] *= K.dEb4;
+      Fa[j] *= K.dFa4;
+      Fb[j] *= K.dFb4;
+    }
   }
   return clamp;
 }
@@ -465,7 +513,8 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
   K.dFb4 = pow4(dFb);
   alignas(32) double cs[6 * N];  // per block of four: c, s, Ea, Fa, Eb, Fb
   unsigned long long clamp =
-      airy_strip_kernel(K, n4, cs, p_dyn, w, wt, wx, wz, ut_b);
+      simd::avx2() ? airy_strip_kernel(K, n4, cs, p_dyn, w, wt, wx, wz, ut_b)
+                   : airy_strip_scalar(K, n4, cs, p_dyn, w, wt, wx, wz, ut_b);
   clamp &= n >= 64 ? ~0ull : (1ull << n) - 1;  // padding lanes are ignored
   while (clamp) {
     const int i = __builtin_ctzll(clamp);

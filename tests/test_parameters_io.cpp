@@ -1,6 +1,8 @@
 // The parameter registry (vessel/parameters.hpp) and the vessel/coefficient files
 // (vessel/vessel_io.hpp): ranges, messages, exact round trips and file:line:col diagnostics.
 #include <gtest/gtest.h>
+
+#include <filesystem>
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/files.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -324,4 +327,17 @@ TEST(ParameterFiles, MisspelledCoefficientTableIsAnError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(":1:1: unknown table [cof]"), std::string::npos) << e.what();
   }
+}
+
+// A write into a directory that does not exist names the directory, and leaves no file behind.
+TEST(AtomicWrite, MissingDirectoryIsNamedInTheError) {
+  const std::string path = ::testing::TempDir() + "wavecat_no_such_dir/sub/out.toml";
+  try {
+    wavecat::write_file_atomically(path, "x = 1\n");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("wavecat_no_such_dir/sub does not exist"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }

@@ -10,6 +10,7 @@
 
 #include "core/simd.hpp"
 #include "hydro/hull_strips.hpp"
+#include "multibody/planar.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/vessel_io.hpp"
 #include "waves/regular_wave.hpp"
@@ -18,6 +19,14 @@ namespace wavecat {
 namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+/// Same bits, or both NaN (the sign and payload of a NaN are not part of the contract).
+bool same_value(double a, double b) { return same_bits(a, b) || (std::isnan(a) && std::isnan(b)); }
+
+/// Switches the AVX2 kernels for a scope and restores them (also when a test throws).
+struct Avx2Scope {
+  explicit Avx2Scope(bool on) { simd::enable_avx2(on); }
+  ~Avx2Scope() { simd::enable_avx2(true); }
+};
 
 /// |a - b| within 1e-13 of the field's amplitude `scale` (a few ulps per recurrence step over 64
 /// points; a wrong phase step or depth factor is off by O(1)).
@@ -90,6 +99,7 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       f.wz[i] = -0.2 * std::cos(0.4 * i);
       f.ut_rest[i] = 0.5 * std::sin(0.9 * i + 0.3);
     }
+    f.p_dyn[1] = std::nan("");  // a diverging state: NaN must come out on both paths
     StripMotion m;
     m.z = -0.05;
     m.u = 0.7;
@@ -105,12 +115,37 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
     strip_forces(sec, s, f, m, a);
     strip_forces_reference(sec, s, f, m, b);
     int dry = 0;
+    EXPECT_TRUE(std::isnan(a.fz[1]) && std::isnan(b.fz[1]));
     for (int i = 0; i < n; ++i) {
-      EXPECT_TRUE(same_bits(a.fx[i], b.fx[i])) << i;
-      EXPECT_TRUE(same_bits(a.fz[i], b.fz[i])) << i;
-      EXPECT_TRUE(same_bits(a.moment[i], b.moment[i])) << i;
-      EXPECT_TRUE(same_bits(a.dz_dtheta[i], b.dz_dtheta[i])) << i;
-      EXPECT_TRUE(same_bits(a.b33_wr2[i], b.b33_wr2[i])) << i;
+      EXPECT_TRUE(same_value(a.fx[i], b.fx[i])) << i;
+      EXPECT_TRUE(same_value(a.fz[i], b.fz[i])) << i;
+      EXPECT_TRUE(same_value(a.moment[i], b.moment[i])) << i;
+      EXPECT_TRUE(same_value(a.dz_dtheta[i], b.dz_dtheta[i])) << i;
+      EXPECT_TRUE(same_value(a.b33_wr2[i], b.b33_wr2[i])) << i;
+      if (i == 1) continue;
+      // Independent oracle: the formulation before the kernel (multibody/planar.hpp point
+      // kinematics and generalized force, hydro/hull.hpp section area), so an error common to
+      // both kernel paths (a sign in dz/dtheta, the centripetal term, a33 dx) is caught.
+      const Vec3 q(0.0, m.z, std::atan2(m.sin_theta, m.cos_theta)), qd(m.u, m.w, m.theta_dot);
+      const Rot2 R(m.cos_theta, m.sin_theta);
+      const PointKinematics pk = point_kinematics(q, qd, R, Vec2(s.rx[i], s.rz[i]));
+      const double rho = m.rho, g = m.g;
+      const double h = f.p_dyn[i] / (rho * g) - pk.p[1];
+      double Fz = rho * g * section_area(sec, s.w[i], h) * s.dx[i];
+      const double wr = pk.v[1] - f.w[i];
+      const double Du_z = f.wt[i] + pk.v[0] * f.wx[i] + pk.v[1] * f.wz[i];
+      Fz += s.a33dx[i] * (Du_z - pk.a_vp[1]);
+      const double A = std::sin(std::min(0.5 * M_PI, m.omega_sq * s.bwl0[i] / (2.0 * g)));
+      const double b33 = m.damping_prefactor * A * A * s.dx[i];
+      Fz -= b33 * wr + 0.5 * rho * m.viscous_heave * s.bwl0[i] * std::abs(wr) * wr * s.dx[i];
+      const double Fx = rho * s.area0[i] * s.dx[i] * f.ut_rest[i];
+      const Vec3 gf = generalized_force(Vec2(Fx, Fz), pk.dp_dtheta);
+      const double tol = 1e-12 * (1.0 + std::abs(Fz));
+      EXPECT_NEAR(a.fz[i], gf[1], tol) << i;
+      EXPECT_NEAR(a.fx[i], gf[0], 1e-12 * (1.0 + std::abs(Fx))) << i;
+      EXPECT_NEAR(a.moment[i], gf[2], tol) << i;
+      EXPECT_NEAR(a.dz_dtheta[i], pk.dp_dtheta[1], 1e-14) << i;
+      EXPECT_NEAR(a.b33_wr2[i], b33 * wr * wr, 1e-12 * (1.0 + b33 * wr * wr)) << i;
       if (f.p_dyn[i] / (1025.0 * 9.81) - (m.z + s.rz[i]) < 0.0) ++dry;
     }
     EXPECT_GT(dry, 0) << "some strips must be dry";
@@ -124,13 +159,16 @@ TEST(StripSweep, ScalarFallbackEqualsAvx2KernelBitForBit) {
   const RegularWave w(wave(WaveTheory::Airy, 10.0));
   const int n = 24;
   alignas(64) double a[6][64], b[6][64];
-  simd::enable_avx2(true);
-  w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, a[0], a[1], a[2],
-                a[3], a[4], a[5]);
-  simd::enable_avx2(false);
-  w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, b[0], b[1], b[2],
-                b[3], b[4], b[5]);
-  simd::enable_avx2(true);
+  {
+    Avx2Scope on(true);
+    w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, a[0], a[1], a[2],
+                  a[3], a[4], a[5]);
+  }
+  {
+    Avx2Scope off(false);
+    w.strip_sweep(-1.3, 4.0 / n, 0.2, -0.7 / n, -0.15, -0.01 / n, n, 3.7, 0.8, b[0], b[1], b[2],
+                  b[3], b[4], b[5]);
+  }
   for (int k = 0; k < 6; ++k)
     for (int i = 0; i < n; ++i) EXPECT_TRUE(same_bits(a[k][i], b[k][i])) << k << " " << i;
 }
@@ -142,11 +180,15 @@ TEST(StripForces, ForecastIsBitIdenticalWithAndWithoutAvx2) {
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
   cs.wave.height = 0.25;
   cs.wave.wavelength = 8.0;
-  simd::enable_avx2(true);
-  const Summary a = forecast(cs).summary;
-  simd::enable_avx2(false);
-  const Summary b = forecast(cs).summary;
-  simd::enable_avx2(true);
+  Summary a, b;
+  {
+    Avx2Scope on(true);
+    a = forecast(cs).summary;
+  }
+  {
+    Avx2Scope off(false);
+    b = forecast(cs).summary;
+  }
   EXPECT_TRUE(same_bits(a.velocity_mean, b.velocity_mean)) << a.velocity_mean << " " << b.velocity_mean;
   EXPECT_TRUE(same_bits(a.thrust_total_mean, b.thrust_total_mean));
   EXPECT_TRUE(same_bits(a.hull_resistance_mean, b.hull_resistance_mean));

@@ -41,13 +41,15 @@ TEST(MichellWaveResistance, NonFiniteOrHugeSpeedsDoNotIndexOutOfTheTable) {
 // The process-wide cache is bounded (256 tables, cleared when full); a table a model holds stays
 // valid after its cache entry is gone (an optimiser varying the hull builds one per design).
 TEST(WaveResistance, CachedTablesOutliveCacheEviction) {
-  const auto held = wavecat::michell_table(4.0, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+  // A hull no other test uses (beam 0.41 m): wigley() above holds its own table for ever, so
+  // its key would keep a second reference when the tests share one process.
+  const auto held = wavecat::michell_table(4.0, 0.41, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   const double before = held->resistance(1.0, 1000.0);
   for (int i = 1; i <= 260; ++i)  // distinct keys: more than the cache holds
-    (void)wavecat::michell_table(4.0 + 1e-3 * i, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+    (void)wavecat::michell_table(4.0 + 1e-3 * i, 0.41, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   EXPECT_EQ(held->resistance(1.0, 1000.0), before);
   EXPECT_EQ(held.use_count(), 1);  // the cache dropped its copy: it is bounded
   // A fresh lookup after eviction rebuilds an identical table.
-  const auto again = wavecat::michell_table(4.0, 0.4, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
+  const auto again = wavecat::michell_table(4.0, 0.41, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   EXPECT_EQ(again->resistance(1.0, 1000.0), before);
 }

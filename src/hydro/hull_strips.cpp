@@ -68,6 +68,7 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
 /// strip_loop (the session-4 measurement: 10.4 against 5.8 ms per forecast).
 // The 4 x double helpers are always inlined, so the note that such vectors are passed
 // differently with and without AVX (-Wpsabi) concerns no call that exists.
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
@@ -85,6 +86,11 @@ __attribute__((always_inline)) inline void store(double* p, v4d v) {
 __attribute__((always_inline)) inline v4d splat(double x) { return v4d{x, x, x, x}; }
 __attribute__((always_inline)) inline v4d select(v4l mask, v4d a, v4d b) {
   return mask ? a : b;
+}
+/// std::abs on four lanes: clears the sign bit (as std::abs does for -0 and NaN too).
+__attribute__((always_inline)) inline v4d abs4(v4d x) {
+  constexpr long long m = 0x7fffffffffffffffLL;
+  return (v4d)((v4l)x & v4l{m, m, m, m});
 }
 
 /// sin_quadrant on four lanes (the same polynomial, the same operation order).
@@ -115,10 +121,11 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d vx = m.u + thd * dpx, vz = m.w + thd * dpz;
     const v4d a_vp_z = -thd * thd * Rr_z;
     const v4d h = load(f.p_dyn + i) / rho_g - z_keel;
-    // section_area(sec, w, h) for n = 2
-    const v4d h0 = select(h > 0.0, h, zero);
-    const v4d hcl = select(h0 < sec.depth, h0, splat(sec.depth));
-    const v4d r = 1.0 - select(hcl < T, hcl, splat(T)) / T;
+    // section_area(sec, w, h) for n = 2. Each select is written in the operand order of the
+    // scalar code (std::min(a, b) = b < a ? b : a), so a NaN immersion propagates the same way.
+    const v4d h0 = select(h <= 0.0, zero, h);
+    const v4d hcl = select(sec.depth < h0, splat(sec.depth), h0);
+    const v4d r = 1.0 - select(T < hcl, splat(T), hcl) / T;
     const v4d G_below = hcl - third_T * (1.0 - r * r * r);
     const v4d G_above = G_full + (hcl - T);
     const v4d G = select(hcl <= T, G_below, G_above);
@@ -129,10 +136,10 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d a33 = load(s.a33dx + i);
     Fz += a33 * (Du_z - a_vp_z);
     const v4d arg = w2 * bwl0 / (2.0 * g);
-    const v4d sn = sin_quadrant4(select(0.5 * M_PI < arg, splat(0.5 * M_PI), arg));
+    const v4d sn = sin_quadrant4(select(arg < 0.5 * M_PI, arg, splat(0.5 * M_PI)));
     const v4d b33 = m.damping_prefactor * sn * sn * dx;
     Fz -= b33 * wr;
-    const v4d abs_wr = select(wr < 0.0, -wr, wr);
+    const v4d abs_wr = abs4(wr);
     Fz -= visc * bwl0 * abs_wr * wr * dx;
     store(out.b33_wr2 + i, b33 * wr * wr);
     const v4d Fx = rho * load(s.area0 + i) * dx * load(f.ut_rest + i);
@@ -142,6 +149,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     store(out.dz_dtheta + i, dpz);
   }
 }
+#pragma GCC diagnostic pop
 
 }  // namespace
 

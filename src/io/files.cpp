@@ -31,7 +31,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
       // Name the usual cause: a directory that does not exist (or is not a directory).
       const std::filesystem::path dir = std::filesystem::path(path).parent_path();
       std::error_code dec;
-      if (!dir.empty() && !std::filesystem::is_directory(dir, dec))
+      if (!dir.empty() && !std::filesystem::exists(dir, dec) && !dec)
         throw std::runtime_error(path + ": cannot write file (directory " + dir.string() +
                                  " does not exist)");
       throw std::runtime_error(path + ": cannot write file");

@@ -8,7 +8,7 @@
 // and, after each integration step, the Newton projection of positions C(q + dq) = 0 with
 // C_q dq = -C(q) (eqs. (6)-(9)) and of velocities onto C_q q' = 0. Mass matrix blocks are 3x3 per
 // body (rigid plus added mass, configuration-dependent); the solve eliminates q'' body by body,
-// so it costs three closed-form 3x3 inversions and one (2 NH)x(2 NH) Cholesky.
+// so it costs three closed-form 3x3 inversions and one (2 NH)x(2 NH) block LDL^T.
 //
 // Hinge h joins point r_a (body frame of body a) to point r_b (body frame of body b):
 //     C_h(q) = p_a(q_a) - p_b(q_b) = 0   (2 equations).

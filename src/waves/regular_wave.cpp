@@ -342,6 +342,7 @@ namespace wavecat {
 namespace {
 // The 4 x double helpers are always inlined, so the note that such vectors are passed
 // differently with and without AVX (-Wpsabi) concerns no call that exists.
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
@@ -412,6 +413,7 @@ unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_o
   }
   return clamp;
 }
+#pragma GCC diagnostic pop
 
 /// airy_strip_kernel without AVX2: the same operations lane by lane (bit-identical results).
 unsigned long long airy_strip_scalar(const AiryConstants& K, int n, double* cs_out, double* p_dyn,

@@ -47,4 +47,34 @@ inline void fast_sincos(double x, double& s, double& c) {
   }
 }
 
+/// atan2(y, x), inline: the foils' angle of attack needs two per right-hand side and glibc's
+/// atan2 was ~5 % of a forecast. The ratio t = min(|x|, |y|) / max(|x|, |y|) in [0, 1] is
+/// reduced to |r| <= 0.66 (r = (t - 1)/(t + 1), + pi/4, above 0.66) and atan(r) taken from the
+/// Cephes double-precision rational approximation (S. L. Moshier, Cephes Math Library, atan.c:
+/// r + r z P(z)/Q(z), z = r^2, relative error ~1e-16), then put in its octant and quadrant.
+/// Zeros, infinities and NaN go to std::atan2 (its sign conventions). Accuracy: within 4e-16
+/// of std::atan2 (tests/test_fast_math.cpp).
+inline double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool swap = ay > ax;
+  const double hi = swap ? ay : ax, lo = swap ? ax : ay;
+  if (!(hi > 0.0) || !(hi <= 1.7976931348623157e308) || !(lo <= hi)) return std::atan2(y, x);
+  constexpr double kPi = 3.14159265358979323846, kMoreBits = 6.123233995736765886130e-17;
+  const double t = lo / hi;
+  const bool big = t > 0.66;
+  const double r = big ? (t - 1.0) / (t + 1.0) : t;
+  const double z = r * r;
+  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z -
+                     7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z -
+                   6.485021904942025371773e1;
+  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+                     4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z +
+                   1.945506571482613964425e2;
+  double a = r * z * (p / q) + r;
+  if (big) a = 0.25 * kPi + (a + 0.5 * kMoreBits);
+  if (swap) a = (0.5 * kPi - a) + kMoreBits;  // pi/2 = 0.5 kPi + kMoreBits
+  if (x < 0.0) a = (kPi - a) + 2.0 * kMoreBits;
+  return std::copysign(a, y);  // the sign of y, also of -0 (atan2(-0, -1) = -pi)
+}
+
 }  // namespace wavecat

@@ -1,5 +1,7 @@
 #include "hydro/foil.hpp"
 
+#include "core/fast_math.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -118,7 +120,7 @@ FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double a
   const double V2 = Wx * Wx + Wz * Wz;
   if (V2 < 1e-14) return f;
   const double nx = -cz, nz = cx;  // chord rotated by +90 deg: (c, -s) -> (s, c)
-  f.alpha = std::atan2(nx * Wx + nz * Wz, -(cx * Wx + cz * Wz));
+  f.alpha = fast_atan2(nx * Wx + nz * Wz, -(cx * Wx + cz * Wz));
   const FoilCoefficients c =
       p.table && !p.thin_airfoil ? (*p.table)(f.alpha) : finite_span_coefficients(f.alpha, p);
   const double qS = 0.5 * rho * V2 * area, Vm = std::sqrt(V2);

@@ -218,3 +218,13 @@ TEST(Cli, NoBandGivesTheSameSpeedWithoutTheSigmaBand) {
     EXPECT_GT(jb["velocity_std_mps"].get<double>(), 0.0);
   }
 }
+
+// `calibrate --out` into a directory that does not exist fails at once, naming the directory,
+// before any forecast runs (it used to fit for seconds and then say only "cannot write file").
+TEST(Cli, CalibrateIntoAMissingDirectoryFailsBeforeFittingAndNamesIt) {
+  const std::string out = temp_path("no_such_dir") + "/sub/coefficients.toml";
+  const Result r = wavecat("calibrate --out " + quote(out));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;  // no progress lines: nothing was fitted
+  EXPECT_NE(r.err.find("no_such_dir/sub does not exist"), std::string::npos) << r.err;
+}

@@ -99,6 +99,14 @@ int run_calibrate(const CalibrateOptions& o) {
   const std::string out = o.out.empty() ? default_coefficients_path() : o.out;
   const std::string report = !o.report.empty() ? o.report
                              : (std::filesystem::path(out).parent_path() / "REPORT.md").string();
+  // Fail before the fit, not after it, when an output directory is missing.
+  for (const std::string& f : {out, report}) {
+    const std::filesystem::path dir = std::filesystem::path(f).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+      throw std::invalid_argument(f + ": cannot write file (directory " + dir.string() +
+                                  " does not exist)");
+  }
   FitResult r = calibrate(v, start, ref, cfg, fo);
   write_coefficients_file(out, r);
   write_fit_report(report, r);

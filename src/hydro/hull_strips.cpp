@@ -149,7 +149,6 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     store(out.dz_dtheta + i, dpz);
   }
 }
-#pragma GCC diagnostic pop
 
 }  // namespace
 
@@ -165,3 +164,5 @@ void strip_forces(const SectionShape& sec, const StripArrays& s, const StripFlow
 }
 
 }  // namespace wavecat
+// (GCC reports -Wpsabi at the end of the translation unit, so the pop comes last.)
+#pragma GCC diagnostic pop

@@ -37,11 +37,6 @@ inline FlowPoint scale_flow(FlowPoint f, double ramp) {
 }
 
 
-/// Material derivative of the fluid velocity along the path of a point moving at velocity v.
-inline Vec2 path_derivative(const FlowPoint& f, const Vec2& v) {
-  return {f.ut + v[0] * f.ux + v[1] * f.uz, f.wt + v[0] * f.wx + v[1] * f.wz};
-}
-
 }  // namespace
 
 bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* out,

@@ -68,7 +68,8 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
 /// strip_loop (the session-4 measurement: 10.4 against 5.8 ms per forecast).
 // The 4 x double helpers are always inlined, so the note that such vectors are passed
 // differently with and without AVX (-Wpsabi) concerns no call that exists.
-#pragma GCC diagnostic push
+// (File-wide: GCC reports -Wpsabi for this file at the end of the translation unit, after
+// any pop.)
 #pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
@@ -164,5 +165,3 @@ void strip_forces(const SectionShape& sec, const StripArrays& s, const StripFlow
 }
 
 }  // namespace wavecat
-// (GCC reports -Wpsabi at the end of the translation unit, so the pop comes last.)
-#pragma GCC diagnostic pop

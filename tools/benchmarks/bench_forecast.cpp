@@ -1,9 +1,10 @@
 // Speed benchmarks (Google Benchmark): one forecast to steady state with the bundled vessel and
-// defaults, one 80 s simulate from rest, one right-hand-side evaluation, and the 1,000-case
-// design sweep of issue #4 on 2 threads (~8 s per run; tools/bench --benchmark_filter=Sweep runs
-// it alone). Run with tools/bench.
+// defaults (also on the scalar fallback of the AVX2 kernels), one 80 s simulate from rest, one
+// right-hand-side evaluation, and the 1,000-case design sweep of issue #4 on 2 threads (~4 s per
+// run; tools/bench --benchmark_filter=Sweep runs it alone). Run with tools/bench.
 #include <benchmark/benchmark.h>
 
+#include "core/simd.hpp"
 #include "design/sweep.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
@@ -33,6 +34,20 @@ void BM_Forecast(benchmark::State& state) {
   state.counters["sim_time_s"] = r.summary.simulated_time;
 }
 BENCHMARK(BM_Forecast)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The same forecast on the scalar fallback (CPUs without AVX2; core/simd.hpp): same numbers.
+void BM_ForecastScalarFallback(benchmark::State& state) {
+  const wavecat::CaseSpec cs = default_case();
+  wavecat::simd::enable_avx2(false);
+  wavecat::ForecastResult r;
+  for (auto _ : state) {
+    r = wavecat::forecast(cs);
+    benchmark::DoNotOptimize(r.summary.velocity_mean);
+  }
+  wavecat::simd::enable_avx2(true);
+  state.counters["rhs_evals"] = static_cast<double>(r.summary.rhs_evaluations);
+}
+BENCHMARK(BM_ForecastScalarFallback)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_Simulate80s(benchmark::State& state) {
   wavecat::CaseSpec cs = default_case();

@@ -82,7 +82,8 @@ FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
   }
   if (!(alpha >= -M_PI && alpha <= M_PI)) alpha = std::remainder(alpha, 2.0 * M_PI);
   const double h = 2.0 * M_PI / kIntervals;
-  const double x = (alpha + M_PI) / h;
+  constexpr double inv_h = kIntervals / (2.0 * M_PI);  // multiply, not divide (latency)
+  const double x = (alpha + M_PI) * inv_h;
   const int i = std::clamp(static_cast<int>(x), 0, kIntervals - 1);
   const double t = x - i, t2 = t * t, t3 = t2 * t;
   const double h00 = 2 * t3 - 3 * t2 + 1, h10 = (t3 - 2 * t2 + t) * h, h01 = -2 * t3 + 3 * t2,

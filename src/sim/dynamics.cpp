@@ -90,7 +90,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     if (m.switches.froude_krylov_surge_at_rest_depth) {
       m.wave.strip_sweep(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
                          m.fk_sampling_dz, ns, t, ramp, flow.p_dyn, flow.w, flow.wt, flow.wx,
-                         flow.wz, flow.ut_rest);
+                         flow.wz, flow.ut_rest, m.fk_sampling_exp);
     } else {
       m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], ns, t,
                         [&](int i, const FlowPoint& fl) {

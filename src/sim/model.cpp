@@ -182,6 +182,8 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   const Rot2 R0(m.rest_theta);
   m.fk_sampling_z0 = m.rest_z + R0.apply(m.strips[0].r)[1] + m.strip_zc_offset;
   m.fk_sampling_dz = R0.apply(m.strips[1].r - m.strips[0].r)[1];
+  m.fk_sampling_exp[0] = std::exp(m.wave.wavenumber() * m.fk_sampling_z0);
+  m.fk_sampling_exp[1] = std::exp(m.wave.wavenumber() * m.fk_sampling_dz);
   return m;
 }
 

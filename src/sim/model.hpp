@@ -82,6 +82,8 @@ struct Model {
   /// the depths at which the Froude-Krylov surge force samples the wave (see
   /// ModelSwitches::froude_krylov_surge_at_rest_depth).
   double fk_sampling_z0 = 0, fk_sampling_dz = 0;
+  /// exp(k fk_sampling_z0) and exp(k fk_sampling_dz): that line's depth factors, fixed per model.
+  double fk_sampling_exp[2] = {0, 0};
   double wetted_surface = 0;      ///< both demihulls at rest, m^2
   /// Michell table of one demihull (shared with the process-wide cache).
   std::shared_ptr<const WaveResistanceTable> wave_resistance;

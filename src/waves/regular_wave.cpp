@@ -465,7 +465,8 @@ unsigned long long airy_strip_scalar(const AiryConstants& K, int n, double* cs_o
 
 void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, double zb0,
                               double dzb, int n, double t, double scale, double* p_dyn, double* w,
-                              double* wt, double* wx, double* wz, double* ut_b) const {
+                              double* wt, double* wx, double* wz, double* ut_b,
+                              const double* b_exp) const {
   if (n <= 0) return;
   const int n4 = (n + 3) / 4 * 4;
   if (nharm_ != 1) {
@@ -490,8 +491,8 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
   double cc, ss, dc, ds;
   fast_sincos(th0, ss, cc);
   fast_sincos(dth, ds, dc);
-  double ea = std::exp(k_ * za0), eb = std::exp(k_ * zb0);
-  const double dEa = std::exp(k_ * dza), dEb = std::exp(k_ * dzb);
+  double ea = std::exp(k_ * za0), eb = b_exp ? b_exp[0] : std::exp(k_ * zb0);
+  const double dEa = std::exp(k_ * dza), dEb = b_exp ? b_exp[1] : std::exp(k_ * dzb);
   double fa = deep_ ? 0.0 : q_ / ea, fb = deep_ ? 0.0 : q_ / eb;
   const double dFa = deep_ ? 1.0 : 1.0 / dEa, dFb = deep_ ? 1.0 : 1.0 / dEb;
   AiryConstants K{den_[1], vel_amp_[1], jvel_amp_[1], omega_, dir_, k_, kdir_, p_lin_, scale,

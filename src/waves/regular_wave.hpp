@@ -99,9 +99,11 @@ class RegularWave {
   /// operations, but the phase and depth factors advance four points per step, in four
   /// interleaved recurrences; tests/test_hull_strips.cpp bounds the difference). Stokes 5th order
   /// goes through sweep_two_depths. The arrays must hold n rounded up to a multiple of 4.
+  /// `b_exp` (optional): exp(k zb0) and exp(k dzb) when the caller keeps them (the hull's rest-
+  /// depth line is fixed for a model), saving two exp per call; the same values either way.
   void strip_sweep(double x0, double dx, double za0, double dza, double zb0, double dzb, int n,
                    double t, double scale, double* p_dyn, double* w, double* wt, double* wx,
-                   double* wz, double* ut_b) const;
+                   double* wz, double* ut_b, const double* b_exp = nullptr) const;
   /// Two lines of points at the same x positions (x0 + i dx) and different depths (za0 + i dza,
   /// zb0 + i dzb), handed to f(i, const FlowPoint& at_a, const FlowPoint& at_b): one phase
   /// recurrence for both (the hull strips' sampling points and their depths at rest).

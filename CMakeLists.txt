@@ -32,7 +32,10 @@ target_compile_definitions(wavecat_core PUBLIC WAVECAT_SOURCE_ROOT="${WAVECAT_SO
 # -ffp-contract=off: no fused multiply-adds, so the AVX2 kernels and their scalar fallbacks stay
 # bit-identical even when built with -march flags that have FMA (GCC contracts the two paths
 # differently); -fno-math-errno: sqrt inline (no value change).
-target_compile_options(wavecat_core PRIVATE -Wall -Wextra -fno-math-errno -ffp-contract=off)
+# -Wno-psabi: the AVX2 kernels' 4 x double helpers (core/lanes4.hpp) are always inlined, so
+# GCC's note that such vectors are passed differently without AVX concerns no real call.
+target_compile_options(wavecat_core PRIVATE -Wall -Wextra -fno-math-errno -ffp-contract=off
+                       -Wno-psabi)
 target_link_libraries(wavecat_core PUBLIC Eigen3::Eigen Ceres::ceres NLopt::nlopt
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)
 

@@ -126,10 +126,10 @@ double calm_water_energy(const Model& m, const State& s) {
   double E = 0.5 * (m.hull_mass + m.hull_surge_added_mass) * vh[0] * vh[0] +
              0.5 * m.hull_mass * vh[1] * vh[1] + 0.5 * m.hull_inertia * vh[2] * vh[2] +
              m.hull_mass * g * qh[1];
-  for (int i = 0; i < m.n_strips; ++i) {
-    const HullStrip& st = m.strips[i];
-    const PointKinematics pk = point_kinematics(qh, vh, Rh, st.r);
-    E += 0.5 * st.a33 * st.dx * pk.v[1] * pk.v[1];
+  const StripArrays& st = m.strips;
+  for (int i = 0; i < st.n; ++i) {
+    const PointKinematics pk = point_kinematics(qh, vh, Rh, Vec2(st.rx[i], st.rz[i]));
+    E += 0.5 * st.a33dx[i] * pk.v[1] * pk.v[1];
     // Hydrostatic potential: rho g dx * integral_0^h A(s) ds, h = -z_keel (Simpson).
     const double h = -pk.p[1];
     const int N = 400;
@@ -137,11 +137,11 @@ double calm_water_energy(const Model& m, const State& s) {
     if (h > 0.0) {
       for (int k = 0; k <= N; ++k) {
         const double w = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-        integral += w * section_area(m.section, st.w, h * k / N);
+        integral += w * section_area(m.section, st.w[i], h * k / N);
       }
       integral *= h / (3.0 * N);
     }
-    E += rho * g * st.dx * integral;
+    E += rho * g * st.dx[i] * integral;
   }
   for (int i = 0; i < 2; ++i) {
     const FoilBody& f = m.foils[i];

@@ -30,7 +30,7 @@ double draft(const Model& m) { return -(m.rest_z - m.vessel.hull.vcg); }
 /// Waterplane area of both demihulls as the strip model sees it, m^2.
 double waterplane_area(const Model& m) {
   double a = 0.0;
-  for (int i = 0; i < m.n_strips; ++i) a += m.strips[i].bwl0 * m.strips[i].dx;
+  for (int i = 0; i < m.strips.n; ++i) a += m.strips.bwl0[i] * m.strips.dx[i];
   return a;
 }
 

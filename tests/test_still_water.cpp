@@ -105,9 +105,9 @@ TEST(StillWater, FreeHeaveDecayWithLockedHingesHasHandComputedNaturalPeriod) {
   const Model m = build_model(v, c, WaveSpec{});
   const double rho = m.env.rho, g = m.env.g;
   double a33 = 0.0, awp = 0.0;
-  for (int i = 0; i < m.n_strips; ++i) {
-    a33 += m.strips[i].a33 * m.strips[i].dx;
-    awp += m.strips[i].bwl0 * m.strips[i].dx;
+  for (int i = 0; i < m.strips.n; ++i) {
+    a33 += m.strips.a33dx[i];
+    awp += m.strips.bwl0[i] * m.strips.dx[i];
   }
   double mass = m.vessel.hull.mass + a33;
   for (const FoilBody& f : m.foils) mass += f.mass + f.m33;
@@ -161,12 +161,13 @@ TEST(StillWater, FreeHeaveDecayWithDefaultHingesFollowsCoupledHeaveFoilModes) {
   const Model m = build_model(v, c, WaveSpec{}, bo);
   const double rho = m.env.rho, g = m.env.g;
   double A33 = 0.0, awp = 0.0, b33 = 0.0;
-  for (int i = 0; i < m.n_strips; ++i) {
-    const HullStrip& st = m.strips[i];
-    A33 += st.a33 * st.dx;
-    awp += st.bwl0 * st.dx;
+  const StripArrays& st = m.strips;
+  for (int i = 0; i < st.n; ++i) {
+    A33 += st.a33dx[i];
+    awp += st.bwl0[i] * st.dx[i];
     b33 += m.coef.hull_radiation_damping *
-           strip_heave_damping(m.heave_natural_omega, st.bwl0, m.section.draft, rho, g) * st.dx;
+           strip_heave_damping(m.heave_natural_omega, st.bwl0[i], m.section.draft, rho, g) *
+           st.dx[i];
   }
   const FoilParams& fp = m.vessel.foil[0];
   const FoilBody& f = m.foils[0];

@@ -1,5 +1,6 @@
 #include "hydro/hull_strips.hpp"
 
+#include "core/lanes4.hpp"
 #include "core/simd.hpp"
 
 #include <algorithm>
@@ -66,33 +67,9 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
 /// selects): 4 x double is one AVX2 register. Compiled for AVX2 only and used where the CPU has
 /// it: lowered to SSE2, the 64-bit lane masks are scalarised and the kernel was slower than
 /// strip_loop (the session-4 measurement: 10.4 against 5.8 ms per forecast).
-// The 4 x double helpers are always inlined, so the note that such vectors are passed
-// differently with and without AVX (-Wpsabi) concerns no call that exists.
-// (File-wide: GCC reports -Wpsabi for this file at the end of the translation unit, after
-// any pop.)
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4l __attribute__((vector_size(32)));
+using namespace lanes4;
 constexpr int kLanes = 4;
 static_assert(kMaxStrips % kLanes == 0, "strip arrays are padded to whole vectors");
-
-__attribute__((always_inline)) inline v4d load(const double* p) {
-  v4d v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-__attribute__((always_inline)) inline void store(double* p, v4d v) {
-  __builtin_memcpy(p, &v, sizeof v);
-}
-__attribute__((always_inline)) inline v4d splat(double x) { return v4d{x, x, x, x}; }
-__attribute__((always_inline)) inline v4d select(v4l mask, v4d a, v4d b) {
-  return mask ? a : b;
-}
-/// std::abs on four lanes: clears the sign bit (as std::abs does for -0 and NaN too).
-__attribute__((always_inline)) inline v4d abs4(v4d x) {
-  constexpr long long m = 0x7fffffffffffffffLL;
-  return (v4d)((v4l)x & v4l{m, m, m, m});
-}
 
 /// sin_quadrant on four lanes (the same polynomial, the same operation order).
 __attribute__((always_inline)) inline v4d sin_quadrant4(v4d x) {
@@ -140,7 +117,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d sn = sin_quadrant4(select(arg < 0.5 * M_PI, arg, splat(0.5 * M_PI)));
     const v4d b33 = m.damping_prefactor * sn * sn * dx;
     Fz -= b33 * wr;
-    const v4d abs_wr = abs4(wr);
+    const v4d abs_wr = lanes4::abs(wr);
     Fz -= visc * bwl0 * abs_wr * wr * dx;
     store(out.b33_wr2 + i, b33 * wr * wr);
     const v4d Fx = rho * load(s.area0 + i) * dx * load(f.ut_rest + i);

@@ -13,9 +13,7 @@
 // Hinge h joins point r_a (body frame of body a) to point r_b (body frame of body b):
 //     C_h(q) = p_a(q_a) - p_b(q_b) = 0   (2 equations).
 // lambda_h (earth frame, N) is then the force exerted by body a on body b at the hinge.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <limits>

@@ -70,44 +70,30 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   double hull_fk_x = 0.0;   // Froude-Krylov x-force on the hull (strip sum)
   double hull_rf = 0.0, hull_rw = 0.0, hull_raw = 0.0;  // friction, wave making, added (+ aft)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)
-  double a_zz = 0.0, a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
+  double a_zt = 0.0, a_tt = 0.0;  // strip added mass in the hull's (z, theta) block
   // Wave flow at every strip's sampling point (one sweep along the straight keel line), then
   // the strip forces for all strips at once (hydro/hull_strips.hpp), summed in strip order.
   StripFlow flow;
-  const int ns = m.n_strips;
+  const int ns = m.strips.n;
   if (waves) {
-    const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(m.strips[0].r);
-    const Vec2 step = Rh.apply(m.strips[1].r - m.strips[0].r);
-    auto put = [&](int i, const FlowPoint& fl) {
-      flow.p_dyn[i] = ramp * fl.p_dyn;
-      flow.w[i] = ramp * fl.w;
-      flow.wt[i] = ramp * fl.wt;
-      flow.wx[i] = ramp * fl.wx;
-      flow.wz[i] = ramp * fl.wz;
-    };
+    const Vec2 p0 = Vec2(qh[0], qh[1]) + Rh.apply(Vec2(m.strips.rx[0], m.strips.rz[0]));
+    const Vec2 step = Rh.apply(Vec2(m.strips.rx[1] - m.strips.rx[0], m.strips.rz[1] - m.strips.rz[0]));
+    const double za0 = p0[1] + m.strip_zc_offset;
     // The Froude-Krylov surge force samples du/dt at each strip's instantaneous x and its depth
-    // at rest (ModelSwitches::froude_krylov_surge_at_rest_depth).
-    if (m.switches.froude_krylov_surge_at_rest_depth) {
-      m.wave.strip_sweep(p0[0], step[0], p0[1] + m.strip_zc_offset, step[1], m.fk_sampling_z0,
-                         m.fk_sampling_dz, ns, t, ramp, flow.p_dyn, flow.w, flow.wt, flow.wx,
-                         flow.wz, flow.ut_rest, m.fk_sampling_exp);
-    } else {
-      m.wave.sweep_line(p0[0], p0[1] + m.strip_zc_offset, step[0], step[1], ns, t,
-                        [&](int i, const FlowPoint& fl) {
-                          put(i, fl);
-                          flow.ut_rest[i] = ramp * fl.ut;
-                        });
-    }
+    // at rest (ModelSwitches::froude_krylov_surge_at_rest_depth), or, switched off, at the
+    // sampling point itself (the same line twice).
+    if (m.switches.froude_krylov_surge_at_rest_depth)
+      m.wave.strip_sweep(p0[0], step[0], za0, step[1], m.fk_sampling_z0, m.fk_sampling_dz, ns, t,
+                         ramp, flow.p_dyn, flow.w, flow.wt, flow.wx, flow.wz, flow.ut_rest,
+                         m.fk_sampling_exp);
+    else
+      m.wave.strip_sweep(p0[0], step[0], za0, step[1], za0, step[1], ns, t, ramp, flow.p_dyn,
+                         flow.w, flow.wt, flow.wx, flow.wz, flow.ut_rest);
   } else {
-    std::fill_n(flow.p_dyn, ns, 0.0);
-    std::fill_n(flow.w, ns, 0.0);
-    std::fill_n(flow.wt, ns, 0.0);
-    std::fill_n(flow.wx, ns, 0.0);
-    std::fill_n(flow.wz, ns, 0.0);
-    std::fill_n(flow.ut_rest, ns, 0.0);
+    const int n4 = (ns + 3) / 4 * 4;  // with the kernel's padding lanes
+    for (double* a : {flow.p_dyn, flow.w, flow.wt, flow.wx, flow.wz, flow.ut_rest})
+      std::fill_n(a, n4, 0.0);
   }
-  for (int i = ns; i < (ns + 3) / 4 * 4; ++i)  // the kernel's padding lanes: finite inputs
-    flow.p_dyn[i] = flow.w[i] = flow.wt[i] = flow.wx[i] = flow.wz[i] = flow.ut_rest[i] = 0.0;
   StripMotion sm;
   sm.z = qh[1];
   sm.u = vh[0];
@@ -121,22 +107,21 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   sm.damping_prefactor = damp_pre;
   sm.viscous_heave = cf.hull_viscous_heave;
   StripForces sf;
-  strip_forces(m.section, m.strip_arrays, flow, sm, sf);
+  strip_forces(m.section, m.strips, flow, sm, sf);
   double fhx = fh[0], fhz = fh[1], fht = fh[2];
   for (int i = 0; i < ns; ++i) {
-    const double a33 = m.strip_arrays.a33dx[i], dz = sf.dz_dtheta[i];
+    const double a33 = m.strips.a33dx[i], dz = sf.dz_dtheta[i];
     hull_fk_x += sf.fx[i];
     fhx += sf.fx[i];
     fhz += sf.fz[i];
     fht += sf.moment[i];
     gb_integral += sf.b33_wr2[i];
-    // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta); accumulated as three scalars.
-    a_zz += a33;
+    // Mass matrix: a33 J J^T with J = (0, 1, dz/dtheta) (the z-z sum is a model constant).
     a_zt += a33 * dz;
     a_tt += a33 * dz * dz;
   }
   fh = Vec3(fhx, fhz, fht);
-  M[0](1, 1) += a_zz;
+  M[0](1, 1) += m.strip_heave_added_mass;
   M[0](1, 2) += a_zt;
   M[0](2, 1) += a_zt;
   M[0](2, 2) += a_tt;

@@ -1,5 +1,6 @@
 #include "sim/model.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -76,7 +77,6 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   if (opt.n_strips < 4 || opt.n_strips > kMaxStrips)
     throw std::invalid_argument("strips = " + std::to_string(opt.n_strips) + ": must be in [4, " +
                                 std::to_string(kMaxStrips) + "]");
-  m.n_strips = opt.n_strips;
   const double L = h.length, dxs = L / opt.n_strips;
   const double demihulls = 2.0;
   const double sigma = h.section_exponent / (h.section_exponent + 1.0);  // area coefficient
@@ -84,30 +84,24 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   m.strip_zc_offset = h.design_draft / (h.section_exponent + 1.0);
   m.wetted_surface = 0.0;
   m.displacement_volume = 0.0;
-  for (int i = 0; i < opt.n_strips; ++i) {
-    HullStrip& s = m.strips[i];
+  StripArrays& sa = m.strips;
+  sa.n = opt.n_strips;
+  for (int i = 0; i < sa.n; ++i) {
     const double xb = h.lcg - L + (i + 0.5) * dxs;  // body x of the strip centre
-    s.r = Vec2(xb, -h.vcg);
-    s.w = waterline_factor(xb - (h.lcg - 0.5 * L), L, h.waterline_exponent);
-    s.dx = dxs * demihulls;
-    s.bwl0 = h.beam * s.w;
-    s.area0 = section_area(m.section, s.w, h.design_draft);
+    sa.rx[i] = xb;
+    sa.rz[i] = -h.vcg;
+    sa.w[i] = waterline_factor(xb - (h.lcg - 0.5 * L), L, h.waterline_exponent);
+    sa.dx[i] = dxs * demihulls;
+    sa.bwl0[i] = h.beam * sa.w[i];
+    sa.area0[i] = section_area(m.section, sa.w[i], h.design_draft);
     // Lewis coefficient of the midship section applied to every strip (the family of sections
     // is affine: same area coefficient, beam/draft falling to zero at the ends, where the
     // added mass vanishes with the breadth squared anyway).
-    s.a33 = c.hull_added_mass * Clewis * rho * M_PI * s.bwl0 * s.bwl0 / 8.0;
-    m.wetted_surface += section_girth(m.section, s.w, h.design_draft) * s.dx;
-    m.displacement_volume += s.area0 * s.dx;
-    StripArrays& sa = m.strip_arrays;
-    sa.rx[i] = s.r[0];
-    sa.rz[i] = s.r[1];
-    sa.w[i] = s.w;
-    sa.dx[i] = s.dx;
-    sa.a33dx[i] = s.a33 * s.dx;
-    sa.area0[i] = s.area0;
-    sa.bwl0[i] = s.bwl0;
+    const double a33 = c.hull_added_mass * Clewis * rho * M_PI * sa.bwl0[i] * sa.bwl0[i] / 8.0;
+    sa.a33dx[i] = a33 * sa.dx[i];
+    m.wetted_surface += section_girth(m.section, sa.w[i], h.design_draft) * sa.dx[i];
+    m.displacement_volume += sa.area0[i] * sa.dx[i];
   }
-  m.strip_arrays.n = opt.n_strips;
   m.hull_surge_added_mass = c.hull_surge_added_mass * rho * m.displacement_volume;
   m.wave_resistance = michell_table(L, h.beam, h.design_draft, h.waterline_exponent,
                                      h.section_exponent, 0.5 * m.wetted_surface, m.env.g);
@@ -131,10 +125,11 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
 
   double vertical_mass = h.mass;
   double a33_total = 0.0, c33 = 0.0;
-  for (int i = 0; i < m.n_strips; ++i) {
-    a33_total += m.strips[i].a33 * m.strips[i].dx;
-    c33 += rho * m.env.g * m.strips[i].bwl0 * m.strips[i].dx;
+  for (int i = 0; i < m.strips.n; ++i) {
+    a33_total += m.strips.a33dx[i];
+    c33 += rho * m.env.g * m.strips.bwl0[i] * m.strips.dx[i];
   }
+  m.strip_heave_added_mass = a33_total;
   vertical_mass += a33_total;
 
   for (int i = 0; i < 2; ++i) {
@@ -180,8 +175,9 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   solve_equilibrium(m);
   m.switches.tow_speed = tow;
   const Rot2 R0(m.rest_theta);
-  m.fk_sampling_z0 = m.rest_z + R0.apply(m.strips[0].r)[1] + m.strip_zc_offset;
-  m.fk_sampling_dz = R0.apply(m.strips[1].r - m.strips[0].r)[1];
+  const Vec2 r0(m.strips.rx[0], m.strips.rz[0]), r1(m.strips.rx[1], m.strips.rz[1]);
+  m.fk_sampling_z0 = m.rest_z + R0.apply(r0)[1] + m.strip_zc_offset;
+  m.fk_sampling_dz = R0.apply(r1 - r0)[1];
   m.fk_sampling_exp[0] = std::exp(m.wave.wavenumber() * m.fk_sampling_z0);
   m.fk_sampling_exp[1] = std::exp(m.wave.wavenumber() * m.fk_sampling_dz);
   return m;

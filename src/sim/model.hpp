@@ -41,15 +41,6 @@ struct ModelSwitches {
   double tow_speed = std::numeric_limits<double>::quiet_NaN();
 };
 
-struct HullStrip {
-  Vec2 r;            ///< keel point of the strip in the hull body frame, m
-  double w = 0;      ///< waterline factor, -
-  double dx = 0;     ///< strip length times number of demihulls, m
-  double a33 = 0;    ///< heave added mass per unit length (both hulls counted by dx), kg/m
-  double area0 = 0;  ///< still-water sectional area at the equilibrium draft, m^2
-  double bwl0 = 0;   ///< still-water waterline breadth, m
-};
-
 struct FoilBody {
   double mass = 0, inertia = 0;   ///< rigid, about the foil CG
   double m33 = 0, m55 = 0;        ///< added mass normal to the chord, kg; added inertia about mid-chord, kg m^2
@@ -74,9 +65,8 @@ struct Model {
   // Hull body.
   double hull_mass = 0, hull_inertia = 0, hull_surge_added_mass = 0;
   SectionShape section;
-  int n_strips = 0;
-  std::array<HullStrip, kMaxStrips> strips{};
-  StripArrays strip_arrays;       ///< the same strips as arrays, for the force kernel
+  StripArrays strips;             ///< both demihulls' strips (hydro/hull_strips.hpp)
+  double strip_heave_added_mass = 0; ///< sum of the strips' heave added mass, kg
   double strip_zc_offset = 0;     ///< flow sampling point above the keel, m (mean section depth)
   /// Earth z of the first strip's flow sampling point at rest and its step to the next strip, m:
   /// the depths at which the Froude-Krylov surge force samples the wave (see

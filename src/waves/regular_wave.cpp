@@ -38,6 +38,7 @@
 // angle-addition recurrence.  flow() costs one sin/cos pair, one exp and one division.
 #include "waves/regular_wave.hpp"
 
+#include "core/lanes4.hpp"
 #include "core/simd.hpp"
 
 #include <cmath>
@@ -294,11 +295,6 @@ FlowPoint RegularWave::flow(double x, double z, double t) const {
   return flow_at(std::cos(th), std::sin(th), z, -1.0);
 }
 
-void RegularWave::flow_line(double x0, double z0, double dx, double dz, int n, double t,
-                            FlowPoint* out) const {
-  sweep_line(x0, z0, dx, dz, n, t, [out](int i, const FlowPoint& p) { out[i] = p; });
-}
-
 FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclamped) const {
   if (nharm_ == 1) return airy_at(c1, s1, z, E_unclamped);
   double cs[6], sn[6];
@@ -340,20 +336,7 @@ FlowPoint RegularWave::flow_at(double c1, double s1, double z, double E_unclampe
 namespace wavecat {
 
 namespace {
-// The 4 x double helpers are always inlined, so the note that such vectors are passed
-// differently with and without AVX (-Wpsabi) concerns no call that exists.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-typedef double v4d __attribute__((vector_size(32)));
-typedef long long v4l __attribute__((vector_size(32)));
-__attribute__((always_inline)) inline v4d load4(const double* p) {
-  v4d v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-__attribute__((always_inline)) inline void store4(double* p, v4d v) {
-  __builtin_memcpy(p, &v, sizeof v);
-}
+using namespace lanes4;
 
 /// Airy kinematics (airy_at's arithmetic, in its order) of the strip points, four at a time. The
 /// phase (c, s) and the depth factors E = exp(k z), F = exp(-k (z + 2h)) of lane j advance by four
@@ -369,8 +352,8 @@ __attribute__((target("avx2")))
 unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_out, double* p_dyn,
                                      double* w, double* wt, double* wx, double* wz,
                                      double* ut_b) {
-  v4d c1 = load4(K.c1), s1 = load4(K.s1), Ea = load4(K.Ea), Fa = load4(K.Fa), Eb = load4(K.Eb),
-      Fb = load4(K.Fb);
+  v4d c1 = load(K.c1), s1 = load(K.s1), Ea = load(K.Ea), Fa = load(K.Fa), Eb = load(K.Eb),
+      Fb = load(K.Fb);
   unsigned long long clamp = 0;
   for (int i = 0; i < n; i += 4) {
     // Points airy_at would clamp (above the local surface, below the bed, an underflowed depth
@@ -382,26 +365,26 @@ unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_o
                     (Eb <= 0.0);
     for (int j = 0; j < 4; ++j)
       if (bad[j]) clamp |= 1ull << (i + j);
-    store4(cs_out + 6 * i, c1);
-    store4(cs_out + 6 * i + 4, s1);
-    store4(cs_out + 6 * i + 8, Ea);
-    store4(cs_out + 6 * i + 12, Fa);
-    store4(cs_out + 6 * i + 16, Eb);
-    store4(cs_out + 6 * i + 20, Fb);
+    store(cs_out + 6 * i, c1);
+    store(cs_out + 6 * i + 4, s1);
+    store(cs_out + 6 * i + 8, Ea);
+    store(cs_out + 6 * i + 12, Fa);
+    store(cs_out + 6 * i + 16, Eb);
+    store(cs_out + 6 * i + 20, Fb);
     {
       const v4d ch = (Ea + Fa) * K.den, sh = (Ea - Fa) * K.den;
       const v4d W = K.va * sh * s1;
       const v4d Uth = -(K.ja * ch * s1), Wth = K.ja * sh * c1;
-      store4(w + i, K.scale * W);
-      store4(wt + i, K.scale * (-K.omega * Wth));
-      store4(wx + i, K.scale * (K.kdir * Wth));
-      store4(wz + i, K.scale * (-K.k * Uth));
-      store4(p_dyn + i, K.scale * (K.p_lin * ch * c1));
+      store(w + i, K.scale * W);
+      store(wt + i, K.scale * (-K.omega * Wth));
+      store(wx + i, K.scale * (K.kdir * Wth));
+      store(wz + i, K.scale * (-K.k * Uth));
+      store(p_dyn + i, K.scale * (K.p_lin * ch * c1));
     }
     {
       const v4d ch = (Eb + Fb) * K.den;
       const v4d Uth = -(K.ja * ch * s1);
-      store4(ut_b + i, K.scale * (-K.omega * K.dir * Uth));
+      store(ut_b + i, K.scale * (-K.omega * K.dir * Uth));
     }
     const v4d cn = c1 * K.dc4 - s1 * K.ds4;
     s1 = s1 * K.dc4 + c1 * K.ds4;
@@ -413,7 +396,6 @@ unsigned long long airy_strip_kernel(const AiryConstants& K, int n, double* cs_o
   }
   return clamp;
 }
-#pragma GCC diagnostic pop
 
 /// airy_strip_kernel without AVX2: the same operations lane by lane (bit-identical results).
 unsigned long long airy_strip_scalar(const AiryConstants& K, int n, double* cs_out, double* p_dyn,
@@ -469,17 +451,18 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
                               const double* b_exp) const {
   if (n <= 0) return;
   const int n4 = (n + 3) / 4 * 4;
+  // Point i's fields from its flow on line a and on line b.
+  auto put = [&](int i, const FlowPoint& a, const FlowPoint& b) {
+    p_dyn[i] = scale * a.p_dyn;
+    w[i] = scale * a.w;
+    wt[i] = scale * a.wt;
+    wx[i] = scale * a.wx;
+    wz[i] = scale * a.wz;
+    ut_b[i] = scale * b.ut;
+  };
   if (nharm_ != 1) {
     for (int i = n; i < n4; ++i) p_dyn[i] = w[i] = wt[i] = wx[i] = wz[i] = ut_b[i] = 0.0;
-    sweep_two_depths(x0, dx, za0, dza, zb0, dzb, n, t,
-                     [&](int i, const FlowPoint& a, const FlowPoint& b) {
-                       p_dyn[i] = scale * a.p_dyn;
-                       w[i] = scale * a.w;
-                       wt[i] = scale * a.wt;
-                       wx[i] = scale * a.wx;
-                       wz[i] = scale * a.wz;
-                       ut_b[i] = scale * b.ut;
-                     });
+    sweep_two_depths(x0, dx, za0, dza, zb0, dzb, n, t, put);
     return;
   }
   // The phase and depth factors of the first four points by sweep_two_depths' recurrence, then
@@ -523,14 +506,8 @@ void RegularWave::strip_sweep(double x0, double dx, double za0, double dza, doub
     const int i = __builtin_ctzll(clamp);
     clamp &= clamp - 1;
     const double* b = cs + 6 * (i & ~3) + (i & 3);
-    const FlowPoint pa = airy_at(b[0], b[4], za0 + i * dza, b[8], b[12]);
-    const FlowPoint pb = airy_at(b[0], b[4], zb0 + i * dzb, b[16], b[20]);
-    p_dyn[i] = scale * pa.p_dyn;
-    w[i] = scale * pa.w;
-    wt[i] = scale * pa.wt;
-    wx[i] = scale * pa.wx;
-    wz[i] = scale * pa.wz;
-    ut_b[i] = scale * pb.ut;
+    put(i, airy_at(b[0], b[4], za0 + i * dza, b[8], b[12]),
+        airy_at(b[0], b[4], zb0 + i * dzb, b[16], b[20]));
   }
 }
 

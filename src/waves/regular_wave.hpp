@@ -62,13 +62,10 @@ class RegularWave {
   /// free surface the values are those at the free surface (no extrapolation above the crest);
   /// for z below the sea bed those at the bed.
   FlowPoint flow(double x, double z, double t) const;
-  /// flow() at the n equally spaced points (x0 + i dx, z0 + i dz), i = 0..n-1, written to out.
-  /// Same values as n calls of flow() (to round-off), but the phase and depth factors advance by
-  /// recurrence: one sin/cos and one exp for the whole line (the hull strips use this).
-  void flow_line(double x0, double z0, double dx, double dz, int n, double t, FlowPoint* out) const;
-  /// The same n points as flow_line, handed to f(i, const FlowPoint&) in order instead of being
-  /// stored: defined here so that f is inlined and the fields it does not read are never computed
-  /// (the hull strips read 6 of the 9). Same values as flow_line.
+  /// flow() at the n equally spaced points (x0 + i dx, z0 + i dz), i = 0..n-1, handed to
+  /// f(i, const FlowPoint&) in order. Same values as n calls of flow() (to round-off), but the
+  /// phase and depth factors advance by recurrence: one sin/cos and one exp for the whole line.
+  /// Defined here so that f is inlined and the fields it does not read are never computed.
   template <class F>
   void sweep_line(double x0, double z0, double dx, double dz, int n, double t, F&& f) const {
     if (n <= 0) return;

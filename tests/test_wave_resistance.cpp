@@ -3,6 +3,9 @@
 
 #include <cmath>
 
+#include <vector>
+
+#include "core/simd.hpp"
 #include "hydro/wave_resistance.hpp"
 
 namespace {
@@ -52,4 +55,66 @@ TEST(WaveResistance, CachedTablesOutliveCacheEviction) {
   // A fresh lookup after eviction rebuilds an identical table.
   const auto again = wavecat::michell_table(4.0, 0.41, 0.25, 2.0, 2.0, 0.1487 * 16.0, 9.81);
   EXPECT_EQ(again->resistance(1.0, 1000.0), before);
+}
+
+namespace {
+// The table's formulation before the Filon sums were batched (one wave angle at a time, the
+// slope and k^2 formed inside the loop): the oracle for the batched and AVX2 builds. C_W at
+// speed U for the n = 2 (Wigley-section) hull form.
+double cw_unbatched(double U, double L, double B, double T, double p, double S, double g) {
+  constexpr int kNx = 200;
+  std::vector<double> wp(kNx + 1);
+  for (int j = 0; j <= kNx; ++j) wp[j] = -(2.0 * p / L) * std::pow(static_cast<double>(j) / kNx, p - 1.0);
+  const double k0 = g / (U * U);
+  auto integrand = [&](double tt) {
+    const double lam = std::cosh(tt);
+    const double k = k0 * lam, h = 0.5 * L / kNx;
+    const double ch = std::cos(k * h), sh = std::sin(k * h);
+    double c0 = 1.0, s0 = 0.0, X = 0.0;
+    for (int j = 0; j < kNx; ++j) {
+      const double c1 = c0 * ch - s0 * sh, s1 = s0 * ch + c0 * sh;
+      const double slope = (wp[j + 1] - wp[j]) / h;
+      X += slope * (s1 - s0) / (k * k);
+      c0 = c1;
+      s0 = s1;
+    }
+    X += -(wp[kNx] * c0 - wp[0] * 1.0) / k;
+    X *= 2.0;
+    const double a = k0 * lam * lam;
+    const double e = std::exp(-a * T);
+    const double I0 = (1.0 - e) / a;
+    const double I2 = 2.0 / (a * a * a) - e * (T * T / a + 2.0 * T / (a * a) + 2.0 / (a * a * a));
+    const double Z = I0 - I2 / (T * T);
+    const double A = 0.5 * B * X * Z;
+    return A * A * lam * lam;
+  };
+  const double tmax = std::acosh(30.0);
+  const int n = 160;
+  const double hs = tmax / n;
+  double s = integrand(0.0) + integrand(tmax);
+  for (int i = 1; i < n; ++i) s += integrand(0.0 + i * hs) * (i % 2 ? 4.0 : 2.0);
+  const double I = s * hs / 3.0;
+  const double R = 4.0 * g * g / (M_PI * U * U) * I;
+  return R / (0.5 * U * U * S);
+}
+}  // namespace
+
+// The table build advances eight wave angles per Filon loop (on AVX2 CPUs as two 4-lane
+// registers) to hide the rotation recurrence's latency; each angle's arithmetic is unchanged, so
+// the table must equal the one-angle-at-a-time formulation bit for bit, on both paths.
+TEST(MichellWaveResistance, BatchedTableEqualsTheOneAngleAtATimeSumsOnBothPaths) {
+  const double L = 4.0, B = 0.43, T = 0.27, p = 2.0, S = 0.1487 * 16.0, g = 9.81;  // own key
+  for (bool avx2 : {true, false}) {
+    wavecat::simd::enable_avx2(avx2);
+    // A fresh key per path (the cache would hand back the first table): the draft differs by
+    // one part in 1e12, far below anything the comparison could blur.
+    const double Tk = avx2 ? T : T * (1.0 + 1e-12);
+    const auto table = wavecat::michell_table(L, B, Tk, p, 2.0, S, g);
+    wavecat::simd::enable_avx2(true);
+    ASSERT_GE(table->cw.size(), 50u);
+    for (int iu : {0, 1, 7, 20, 49, static_cast<int>(table->cw.size()) - 1}) {
+      const double U = table->u0 + iu * table->du;
+      EXPECT_EQ(table->cw[iu], cw_unbatched(U, L, B, Tk, p, S, g)) << "avx2 " << avx2 << " U " << U;
+    }
+  }
 }

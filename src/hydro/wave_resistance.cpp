@@ -8,6 +8,9 @@
 #include <mutex>
 #include <tuple>
 
+#include "core/lanes4.hpp"
+#include "core/simd.hpp"
+
 namespace wavecat {
 
 double WaveResistanceTable::resistance(double u, double rho) const {
@@ -39,6 +42,53 @@ double simpson(F f, double a, double b, int n) {  // n even
   return s * h / 3.0;
 }
 
+/// Wave angles advanced together by the Filon sums (two AVX2 registers).
+constexpr int kBatch = 8;
+
+/// The Filon sum X += sum_j slope_j (sin k x_{j+1} - sin k x_j) / k^2 for kBatch wave numbers,
+/// sin/cos at the nodes by rotation (c, s) -> (c ch - s sh, s ch + c sh). Each lane's chain is
+/// the arithmetic of one wave number alone, so the batching does not change the table.
+void filon(const double* slope, int nx, const double* ch, const double* sh, const double* kk,
+           double* c0, double* s0, double* X) {
+  for (int j = 0; j < nx; ++j) {
+    for (int b = 0; b < kBatch; ++b) {
+      const double c1 = c0[b] * ch[b] - s0[b] * sh[b], s1 = s0[b] * ch[b] + c0[b] * sh[b];
+      X[b] += slope[j] * (s1 - s0[b]) / kk[b];
+      c0[b] = c1;
+      s0[b] = s1;
+    }
+  }
+}
+
+/// filon on two sets of four lanes (two independent rotation chains hide each other's latency):
+/// the same operations in the same order on every lane, so the same table bit for bit.
+__attribute__((target("avx2"))) void filon_avx2(const double* slope, int nx, const double* ch,
+                                                const double* sh, const double* kk, double* c0,
+                                                double* s0, double* X) {
+  using namespace lanes4;
+  static_assert(kBatch == 8, "two v4d per batch");
+  const v4d ch_a = load(ch), sh_a = load(sh), kk_a = load(kk);
+  const v4d ch_b = load(ch + 4), sh_b = load(sh + 4), kk_b = load(kk + 4);
+  v4d c_a = load(c0), s_a = load(s0), x_a = load(X);
+  v4d c_b = load(c0 + 4), s_b = load(s0 + 4), x_b = load(X + 4);
+  for (int j = 0; j < nx; ++j) {
+    const v4d c1a = c_a * ch_a - s_a * sh_a, s1a = s_a * ch_a + c_a * sh_a;
+    const v4d c1b = c_b * ch_b - s_b * sh_b, s1b = s_b * ch_b + c_b * sh_b;
+    x_a += slope[j] * (s1a - s_a) / kk_a;
+    x_b += slope[j] * (s1b - s_b) / kk_b;
+    c_a = c1a;
+    s_a = s1a;
+    c_b = c1b;
+    s_b = s1b;
+  }
+  store(c0, c_a);
+  store(s0, s_a);
+  store(X, x_a);
+  store(c0 + 4, c_b);
+  store(s0 + 4, s_b);
+  store(X + 4, x_b);
+}
+
 WaveResistanceTable build(double L, double B, double T, double p, double n, double S, double g) {
   WaveResistanceTable t;
   t.wetted_surface = S;
@@ -52,43 +102,65 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
     const double u = static_cast<double>(j) / kNx;  // 2x/L
     wp[j] = -(2.0 * p / L) * std::pow(u, p - 1.0);
   }
+  // Filon slopes of w' (piecewise linear), the same for every speed and wave angle.
+  const double h = 0.5 * L / kNx;
+  std::vector<double> slope(kNx);
+  for (int j = 0; j < kNx; ++j) slope[j] = (wp[j + 1] - wp[j]) / h;
+  // Simpson over t in [0, acosh 30] with lambda = cosh t (removes the 1/sqrt singularity at
+  // lambda = 1), 160 intervals.
+  constexpr int kNt = 160;
+  const double tmax = std::acosh(30.0), ht = tmax / kNt;
+  std::vector<double> f(kNt + 1);
   for (int iu = 0; iu < nu; ++iu) {
     const double U = t.u0 + iu * t.du, k0 = g / (U * U);
-    // Integrand over t with lambda = cosh t (removes the 1/sqrt singularity at lambda = 1).
-    auto integrand = [&](double tt) {
-      const double lam = std::cosh(tt);
-      // X = 2 int_0^{L/2} w'(x) sin(k x) dx with w'(x) = -(2p/L)(2x/L)^(p-1) (odd in x),
-      // k = k0 lam: Filon's method (w' piecewise linear, the oscillation integrated exactly),
-      // so the cost does not grow with k; sin/cos at the nodes by rotation recurrence.
-      const double k = k0 * lam, h = 0.5 * L / kNx;
-      const double ch = std::cos(k * h), sh = std::sin(k * h);
-      double c0 = 1.0, s0 = 0.0, X = 0.0;
-      for (int j = 0; j < kNx; ++j) {
-        const double c1 = c0 * ch - s0 * sh, s1 = s0 * ch + c0 * sh;
-        const double slope = (wp[j + 1] - wp[j]) / h;
-        X += slope * (s1 - s0) / (k * k);
-        c0 = c1;
-        s0 = s1;
+    // X = 2 int_0^{L/2} w'(x) sin(k x) dx with w'(x) = -(2p/L)(2x/L)^(p-1) (odd in x),
+    // k = k0 lam: Filon's method (w' piecewise linear, the oscillation integrated exactly),
+    // so the cost does not grow with k; sin/cos at the nodes by rotation recurrence. The
+    // recurrence is a latency chain, so kBatch wave angles advance together (independent
+    // chains, each with the operations of one: the table does not depend on the batching).
+    for (int i0 = 0; i0 <= kNt; i0 += kBatch) {
+      const int nb = std::min(kBatch, kNt + 1 - i0);
+      double lam[kBatch], k[kBatch], kk[kBatch], ch[kBatch], sh[kBatch], c0[kBatch], s0[kBatch],
+          X[kBatch];
+      for (int b = 0; b < kBatch; ++b) {
+        // Past the last node the lanes repeat it (computed, not used).
+        const int i = i0 + std::min(b, nb - 1);
+        const double tt = i == kNt ? tmax : 0.0 + i * ht;
+        lam[b] = std::cosh(tt);
+        k[b] = k0 * lam[b];
+        kk[b] = k[b] * k[b];
+        ch[b] = std::cos(k[b] * h);
+        sh[b] = std::sin(k[b] * h);
+        c0[b] = 1.0;
+        s0[b] = 0.0;
+        X[b] = 0.0;
       }
-      X += -(wp[kNx] * c0 - wp[0] * 1.0) / k;
-      X *= 2.0;
-      // Z = int_{-T}^0 s(z) exp(k0 lam^2 z) dz, s = 1 - (-z/T)^n
-      const double a = k0 * lam * lam;
-      double Z;
-      if (n == 2.0) {  // Wigley sections: closed form
-        const double e = std::exp(-a * T);
-        const double I0 = (1.0 - e) / a;
-        const double I2 = 2.0 / (a * a * a) - e * (T * T / a + 2.0 * T / (a * a) + 2.0 / (a * a * a));
-        Z = I0 - I2 / (T * T);
-      } else {
-        Z = simpson([&](double z) { return (1.0 - std::pow(-z / T, n)) * std::exp(a * z); }, -T,
-                    0.0, 60);
+      if (simd::avx2()) filon_avx2(slope.data(), kNx, ch, sh, kk, c0, s0, X);
+      else filon(slope.data(), kNx, ch, sh, kk, c0, s0, X);
+      for (int b = 0; b < nb; ++b) {
+        double Xb = X[b] + -(wp[kNx] * c0[b] - wp[0] * 1.0) / k[b];
+        Xb *= 2.0;
+        // Z = int_{-T}^0 s(z) exp(k0 lam^2 z) dz, s = 1 - (-z/T)^n
+        const double a = k0 * lam[b] * lam[b];
+        double Z;
+        if (n == 2.0) {  // Wigley sections: closed form
+          const double e = std::exp(-a * T);
+          const double I0 = (1.0 - e) / a;
+          const double I2 =
+              2.0 / (a * a * a) - e * (T * T / a + 2.0 * T / (a * a) + 2.0 / (a * a * a));
+          Z = I0 - I2 / (T * T);
+        } else {
+          Z = simpson([&](double z) { return (1.0 - std::pow(-z / T, n)) * std::exp(a * z); },
+                      -T, 0.0, 60);
+        }
+        const double A = 0.5 * B * Xb * Z;
+        f[i0 + b] = A * A * lam[b] * lam[b];
       }
-      const double A = 0.5 * B * X * Z;
-      return A * A * lam * lam;
-    };
-    const double tmax = std::acosh(30.0);
-    const double I = simpson(integrand, 0.0, tmax, 160);
+    }
+    // simpson(integrand, 0, tmax, kNt) on the stored values, in its order of summation.
+    double s = f[0] + f[kNt];
+    for (int i = 1; i < kNt; ++i) s += f[i] * (i % 2 ? 4.0 : 2.0);
+    const double I = s * ht / 3.0;
     const double R = 4.0 * rho * g * g / (M_PI * U * U) * I;
     t.cw[iu] = R / (0.5 * rho * U * U * S);
   }

@@ -200,7 +200,9 @@ class HingedSystem {
       }
     // S = C_q Minv C_q^T (hinges share the hull, so the off-diagonal blocks come from it) and
     // the right-hand side C_q Minv f - gamma, gamma = -(C_q q')_q q' = w_a^2 R_a r_a - w_b^2 R_b r_b.
-    MatCC S = MatCC::Zero();
+    // Each 2x2 block of S is summed in registers and stored once: a zero-filled S (Eigen's
+    // setZero became a `rep stos`) was read back before its stores had retired.
+    MatCC S;
     for (int h = 0; h < NH; ++h) {
       for (int e = 0; e < 2; ++e) {
         const End& E = ends[h][e];
@@ -210,15 +212,22 @@ class HingedSystem {
                         E.sign * w * w * E.arm_x;
         lambda[2 * h + 1] = (e == 0 ? 0.0 : lambda[2 * h + 1]) + E.sign * (m[1] + E.dz * m[2]) -
                             E.sign * w * w * E.arm_z;
-        for (int k = 0; k < NH; ++k)
+      }
+      for (int k = 0; k < NH; ++k) {
+        double blk[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+        for (int e = 0; e < 2; ++e) {
+          const End& E = ends[h][e];
           for (int e2 = 0; e2 < 2; ++e2) {
             if (ends[k][e2].body != E.body) continue;
             const double(*g)[2] = G[k][e2];
             for (int j = 0; j < 2; ++j) {
-              S(2 * h, 2 * k + j) += E.sign * (g[0][j] + E.dx * g[2][j]);
-              S(2 * h + 1, 2 * k + j) += E.sign * (g[1][j] + E.dz * g[2][j]);
+              blk[0][j] += E.sign * (g[0][j] + E.dx * g[2][j]);
+              blk[1][j] += E.sign * (g[1][j] + E.dz * g[2][j]);
             }
           }
+        }
+        for (int r = 0; r < 2; ++r)
+          for (int j = 0; j < 2; ++j) S(2 * h + r, 2 * k + j) = blk[r][j];
       }
     }
     if (!cholesky_solve(S, lambda)) return false;
@@ -296,20 +305,26 @@ class HingedSystem {
   /// S = C_q W C_q^T for W = diag(w): hinge blocks
   /// S_hk = sum over shared bodies of s_h s_k [w0 + w2 dx_h dx_k, w2 dx_h dz_k; w2 dz_h dx_k, w1 + w2 dz_h dz_k].
   static MatCC weighted_schur(const Ends& ends, const VecQ& w) {
-    MatCC S = MatCC::Zero();
+    MatCC S;  // block by block in registers (see solve)
     for (int h = 0; h < NH; ++h)
-      for (int e = 0; e < 2; ++e)
-        for (int k = 0; k < NH; ++k)
+      for (int k = 0; k < NH; ++k) {
+        double s00 = 0.0, s01 = 0.0, s10 = 0.0, s11 = 0.0;
+        for (int e = 0; e < 2; ++e)
           for (int e2 = 0; e2 < 2; ++e2) {
             const End &A = ends[h][e], &B = ends[k][e2];
             if (A.body != B.body) continue;
             const int o = 3 * A.body;
             const double ss = A.sign * B.sign, w2 = w[o + 2];
-            S(2 * h, 2 * k) += ss * (w[o] + w2 * A.dx * B.dx);
-            S(2 * h, 2 * k + 1) += ss * (w2 * A.dx * B.dz);
-            S(2 * h + 1, 2 * k) += ss * (w2 * A.dz * B.dx);
-            S(2 * h + 1, 2 * k + 1) += ss * (w[o + 1] + w2 * A.dz * B.dz);
+            s00 += ss * (w[o] + w2 * A.dx * B.dx);
+            s01 += ss * (w2 * A.dx * B.dz);
+            s10 += ss * (w2 * A.dz * B.dx);
+            s11 += ss * (w[o + 1] + w2 * A.dz * B.dz);
           }
+        S(2 * h, 2 * k) = s00;
+        S(2 * h, 2 * k + 1) = s01;
+        S(2 * h + 1, 2 * k) = s10;
+        S(2 * h + 1, 2 * k + 1) = s11;
+      }
     return S;
   }
   /// v += a W C_q^T x.

@@ -125,9 +125,11 @@ class HingedSystem {
 
   /// One end of a hinge: its body, the sign of its block in C_q (+1 body a, -1 body b), the
   /// hinge point's dp/dtheta = R' r (dx, dz) and R r (arm), m, in the earth frame.
+  /// No default member values: hinge_ends sets every field, and value-initialised Ends were a
+  /// `rep stos` on every right-hand side.
   struct End {
-    int body = 0;
-    double sign = 1, dx = 0, dz = 0, arm_x = 0, arm_z = 0;
+    int body;
+    double sign, dx, dz, arm_x, arm_z;
   };
   using Ends = std::array<std::array<End, 2>, NH>;
   Ends hinge_ends(const Rotations& R) const {

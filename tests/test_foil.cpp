@@ -177,3 +177,37 @@ TEST(FiniteSpanFoil, TableReproducesTheLiftingLineSolutionOverTheFullCircle) {
     EXPECT_NEAR(table(0.3 + 2.0 * M_PI).cl, table(0.3).cl, 1e-12);
   }
 }
+
+// Spanwise spread of stall (FoilModelParams::stall_spread, hydro/foil.hpp). Physical facts: the
+// spread leaves attached flow alone (a Gaussian average of a linear function is that function:
+// the small-angle slope within 0.5 %), keeps lift odd over the full circle, and turns the
+// lifting-line polar's abrupt stall (cl drops by ~0.6 within 0.3 deg at the 2-D section's stall)
+// into the rounded maximum of a low aspect-ratio wing: with a 4 deg spread the steepest fall of
+// cl past its maximum is below 0.1 per degree, against more than 0.5 per degree without, and the
+// maximum itself is lower (an average never exceeds the peak it averages).
+TEST(FiniteSpanFoil, StallSpreadRoundsTheStallAndLeavesAttachedFlowAlone) {
+  FoilModelParams sharp;
+  FoilModelParams spread = sharp;
+  spread.stall_spread = 4.0 * kDeg;
+  const FoilCoefficientTable ts(sharp), tw(spread);
+  EXPECT_NEAR(tw(2.0 * kDeg).cl, ts(2.0 * kDeg).cl, 0.005 * std::abs(ts(2.0 * kDeg).cl));
+  EXPECT_NEAR(tw.attached_slope(), ts.attached_slope(), 1e-12);
+  double max_s = 0, max_w = 0, drop_s = 0, drop_w = 0;
+  for (double deg = 0.0; deg <= 60.0; deg += 0.05) {
+    const double a = deg * kDeg, da = 0.05 * kDeg;
+    max_s = std::max(max_s, ts(a).cl);
+    max_w = std::max(max_w, tw(a).cl);
+    drop_s = std::max(drop_s, (ts(a).cl - ts(a + da).cl) / 0.05);  // fall per degree
+    drop_w = std::max(drop_w, (tw(a).cl - tw(a + da).cl) / 0.05);
+  }
+  std::cout << "[measured] cl max " << max_s << " -> " << max_w << ", steepest fall " << drop_s
+            << " -> " << drop_w << " per deg\n";
+  EXPECT_GT(drop_s, 0.5);
+  EXPECT_LT(drop_w, 0.1);
+  EXPECT_LT(max_w, max_s);
+  EXPECT_GT(max_w, 0.7 * max_s);
+  for (double deg : {3.0, 11.0, 17.0, 30.0, 90.0, 150.0, 179.0}) {
+    EXPECT_NEAR(tw(-deg * kDeg).cl, -tw(deg * kDeg).cl, 1e-9) << deg;
+    EXPECT_NEAR(tw(-deg * kDeg).cd, tw(deg * kDeg).cd, 1e-9) << deg;
+  }
+}

@@ -42,10 +42,50 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
   constexpr double a_small = 0.25 * M_PI / 180.0;
   slope_ = finite_span_coefficients(a_small, p).cl / a_small;
   nodes_.resize(kIntervals + 1);
-  for (int i = 0; i <= kIntervals; ++i) {
+  auto node_angle = [&](int i) {
     // The end nodes sit just inside -pi and +pi so the wrap does not mix the two sides.
-    const double a = std::clamp(-M_PI + i * h, -M_PI + 1e-9, M_PI - 1e-9);
-    const FoilCoefficients c = finite_span_coefficients(a, p);
+    return std::clamp(-M_PI + i * h, -M_PI + 1e-9, M_PI - 1e-9);
+  };
+  std::vector<FoilCoefficients> raw(kIntervals + 1);
+  for (int i = 0; i <= kIntervals; ++i) raw[i] = finite_span_coefficients(node_angle(i), p);
+  if (p.stall_spread > 0.0) {
+    // Spanwise spread of stall: Gaussian average of cl, cd, cm over alpha, on the periodic grid
+    // (nodes 0 and kIntervals are the same angle, +-pi).
+    const int half = static_cast<int>(std::ceil(3.0 * p.stall_spread / h));
+    std::vector<double> w(2 * half + 1);
+    double wsum = 0.0;
+    for (int j = -half; j <= half; ++j) {
+      const double x = j * h / p.stall_spread;
+      wsum += w[j + half] = std::exp(-0.5 * x * x);
+    }
+    for (double& x : w) x /= wsum;
+    // One period of nodes; the seam node (+-pi) takes the mean of its two one-sided values, so
+    // the average stays odd in cl and cm and even in cd across the wrap.
+    std::vector<FoilCoefficients> per(raw.begin(), raw.end() - 1);
+    per[0].cl = 0.5 * (raw[0].cl + raw[kIntervals].cl);
+    per[0].cd = 0.5 * (raw[0].cd + raw[kIntervals].cd);
+    per[0].cm = 0.5 * (raw[0].cm + raw[kIntervals].cm);
+    std::vector<FoilCoefficients> sm(raw);
+    for (int i = 0; i < kIntervals; ++i) {
+      double cl = 0.0, cd = 0.0, cm = 0.0;
+      for (int j = -half; j <= half; ++j) {
+        const int k = ((i + j) % kIntervals + kIntervals) % kIntervals;
+        cl += w[j + half] * per[k].cl;
+        cd += w[j + half] * per[k].cd;
+        cm += w[j + half] * per[k].cm;
+      }
+      sm[i].cl = cl;
+      sm[i].cd = cd;
+      sm[i].cm = cm;
+    }
+    sm[kIntervals].cl = sm[0].cl;
+    sm[kIntervals].cd = sm[0].cd;
+    sm[kIntervals].cm = sm[0].cm;
+    raw.swap(sm);
+  }
+  for (int i = 0; i <= kIntervals; ++i) {
+    const double a = node_angle(i);
+    const FoilCoefficients& c = raw[i];
     // Static separation point by inverting Kirchhoff's relation on the attached-flow lift
     // slope_ * alpha (SeparationLag); attached at alpha = 0, separated beyond 45 deg.
     double fs = 1.0;
@@ -102,10 +142,11 @@ FoilCoefficients FoilCoefficientTable::operator()(double alpha) const {
 }
 
 std::shared_ptr<const FoilCoefficientTable> foil_coefficient_table(const FoilModelParams& p) {
-  using Key = std::tuple<double, double, double, double, bool>;
+  using Key = std::tuple<double, double, double, double, double, bool>;
   static std::mutex mu;
   static std::map<Key, std::shared_ptr<const FoilCoefficientTable>> cache;
-  const Key key{p.aspect_ratio, p.span_efficiency, p.lift_factor, p.drag_factor, p.thin_airfoil};
+  const Key key{p.aspect_ratio, p.span_efficiency, p.lift_factor, p.drag_factor, p.stall_spread,
+                p.thin_airfoil};
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;

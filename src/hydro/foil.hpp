@@ -14,6 +14,15 @@
 //    r = C_Dmax,3D / C_Dmax,2D and C_Dmax,3D = 1.11 + 0.018 AR (Viterna & Corrigan 1982), so the
 //    flat-plate normal force of a low aspect-ratio wing is ~1.15 rather than the 2-D ~2.
 //  * Induced drag cd_i = cl tan(alpha_i).
+//  * Spanwise spread of stall (optional, FoilModelParams::stall_spread): a low aspect-ratio wing
+//    does not stall along its whole span at once. The tip vortices wash the outer sections down,
+//    so the local effective angle varies along the span and the sections stall one after another
+//    as alpha grows; measured CL(alpha) of AR ~2 wings has a broad, rounded maximum where the 2-D
+//    section drops abruptly (e.g. Torres & Mueller 2004, AIAA J. 42(5); Prandtl's lifting line
+//    with one effective angle cannot show this). Modelled as the average of the lifting-line
+//    coefficients over a Gaussian distribution of local angles with standard deviation
+//    stall_spread, applied to the table (a periodic convolution in alpha). Linear (attached)
+//    flow is unchanged by it; 0 = off, the lifting-line polar itself.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -30,6 +39,9 @@ struct FoilModelParams {
   double span_efficiency = 0.9;  ///< e
   double lift_factor = 1.0;      ///< k_L, multiplier on lift (calibration)
   double drag_factor = 1.0;      ///< k_D, multiplier on section drag (calibration)
+  /// Standard deviation of the spanwise spread of local angle of attack, rad (see the header
+  /// comment; table only, 0 = off).
+  double stall_spread = 0.0;
   /// Test model: 2-D thin-airfoil theory, cl = 2 pi alpha, cd = cm = 0, no finite-span effects.
   bool thin_airfoil = false;
   /// When set (the simulator sets it, see foil_coefficient_table), circulatory_force reads the
@@ -52,7 +64,9 @@ FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p
 /// evaluations (a sin/cos pair and a cubic each) per call and was ~20 % of a right-hand side;
 /// the table agrees with it to within 2e-4 where it is smooth and, at the stall break where the
 /// lifting-line solution drops by 0.6 in cl within 0.3 deg, stays between its neighbouring
-/// values (tested). Both are far inside the polar's own uncertainty.
+/// values (tested). Both are far inside the polar's own uncertainty. With stall_spread > 0 the
+/// node values of cl, cd and cm are the Gaussian average over alpha (periodic convolution on the
+/// 0.1 deg grid, kernel to +-3 sigma), and f_s is formed from the averaged cl.
 class FoilCoefficientTable {
  public:
   explicit FoilCoefficientTable(const FoilModelParams& p);

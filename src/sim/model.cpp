@@ -151,6 +151,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     fb.hinge_on_hull = Vec2(h.lcg - fp.x, m.design_waterline_z - fp.depth);
     fb.polar = FoilModelParams{fp.span / fp.chord, c.foil_span_efficiency, c.foil_lift_slope,
                                c.foil_drag};
+    fb.polar.stall_spread = c.foil_stall_spread;
     fb.polar.table = foil_coefficient_table(fb.polar);
     fb.stiffness = c.hinge_stiffness * fp.stiffness;
     fb.neutral = fp.neutral_angle;

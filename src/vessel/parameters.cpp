@@ -77,6 +77,7 @@ std::vector<ParamInfo> build_table() {
   coef("foil_drag", 0.2, 5.0, "multiplier on section drag", [](Coefficients& c) -> double& { return c.foil_drag; });
   coef("foil_added_mass", 0.1, 1.5, "3-D factor on 2-D flat-plate foil added mass", [](Coefficients& c) -> double& { return c.foil_added_mass; });
   coef("foil_span_efficiency", 0.3, 1.0, "span efficiency e for induced angle and induced drag", [](Coefficients& c) -> double& { return c.foil_span_efficiency; });
+  add("coef.foil_stall_spread", "deg", 0.0, 15.0, "spanwise spread of foil stall: std. dev. of the local angle of attack along the span (0 = off)", [](Vessel&, Coefficients& c) -> double& { return c.foil_stall_spread; }, kDeg, ParamKind::Coefficient);
   coef("hinge_stiffness", 0.05, 20.0, "multiplier on both foil pairs' hinge spring stiffness (the paper gives no spring)", [](Coefficients& c) -> double& { return c.hinge_stiffness; });
   return t;
 }

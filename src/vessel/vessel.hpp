@@ -76,6 +76,10 @@ struct Coefficients {
   double foil_drag = 1.0;               ///< multiplier on section drag, -
   double foil_added_mass = 0.70;        ///< 3-D reduction of 2-D flat-plate added mass (AR ~2.3), -
   double foil_span_efficiency = 0.90;   ///< Oswald/span efficiency e for induced angle and drag, -
+  /// Spanwise spread of stall of the low aspect-ratio foils (hydro/foil.hpp): standard deviation
+  /// of the local angle of attack along the span, rad (0 = off: the lifting-line polar stalls
+  /// along the whole span at once).
+  double foil_stall_spread = 0.0;
   /// Multiplier on both foil pairs' hinge spring stiffness (foil1/2.stiffness), -. The paper gives
   /// no spring; the vessel file's 100 N m/rad is an estimate, so calibration may scale it (1 = as
   /// in the vessel file).

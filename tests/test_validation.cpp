@@ -229,7 +229,7 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
   for (const char* name : {"shipped (quasi-steady lift)", "unsteady lift (Wagner/Jones)",
                            "no empirical added resistance", "no Gerritsma-Beukelman added resistance",
-                           "no Michell wave making"})
+                           "no Michell wave making", "spanwise stall spread 5 deg (low-AR stall)"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   // Switching off the fitted empirical added resistance must make the speeds worse: the fit put
   // it there for a reason (a regression in the variant switch would leave the row unchanged).
@@ -238,6 +238,9 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     return p == std::string::npos ? std::string() : r.out.substr(p, r.out.find('\n', p) - p);
   };
   EXPECT_NE(row("shipped (quasi-steady lift)").substr(42), row("no empirical added resistance").substr(42));
+  // The stall spread is off in the shipped set; switching it on must change the agreement.
+  EXPECT_NE(row("shipped (quasi-steady lift)").substr(42),
+            row("spanwise stall spread 5 deg (low-AR stall)").substr(42));
 }
 
 }  // namespace

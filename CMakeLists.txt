@@ -51,6 +51,8 @@ if(BUILD_TESTING)
   add_executable(wavecat_tests ${WAVECAT_TEST_SOURCES})
   target_link_libraries(wavecat_tests PRIVATE wavecat_core GTest::gtest GTest::gtest_main)
   target_include_directories(wavecat_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # The bit-for-bit oracles in the tests (e.g. the Michell table's) must round like the library.
+  target_compile_options(wavecat_tests PRIVATE -ffp-contract=off)
   target_compile_definitions(wavecat_tests PRIVATE
       WAVECAT_BINARY="$<TARGET_FILE:wavecat>")
   add_dependencies(wavecat_tests wavecat)

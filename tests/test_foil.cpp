@@ -5,6 +5,8 @@
 #include <iostream>
 #include <vector>
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
 
 #include "hydro/foil.hpp"
 #include "hydro/naca0012_polar.hpp"
@@ -191,7 +193,19 @@ TEST(FiniteSpanFoil, StallSpreadRoundsTheStallAndLeavesAttachedFlowAlone) {
   spread.stall_spread = 4.0 * kDeg;
   const FoilCoefficientTable ts(sharp), tw(spread);
   EXPECT_NEAR(tw(2.0 * kDeg).cl, ts(2.0 * kDeg).cl, 0.005 * std::abs(ts(2.0 * kDeg).cl));
-  EXPECT_NEAR(tw.attached_slope(), ts.attached_slope(), 1e-12);
+  EXPECT_NEAR(tw(0.5 * kDeg).cl / (0.5 * kDeg), ts(0.5 * kDeg).cl / (0.5 * kDeg),
+              0.005 * ts.attached_slope());
+  // The averaged effective angle stays close to the angle's own average in attached flow and
+  // continuous across the +-180 deg seam.
+  EXPECT_NEAR(tw(2.0 * kDeg).alpha_effective, ts(2.0 * kDeg).alpha_effective, 0.01 * kDeg);
+  EXPECT_NEAR(tw(M_PI - 1e-6).alpha_effective, M_PI, 0.02);
+  EXPECT_NEAR(tw(-M_PI + 1e-6).alpha_effective, -M_PI, 0.02);
+  // A non-finite or negative spread is an error, not undefined behaviour.
+  FoilModelParams bad = sharp;
+  bad.stall_spread = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(FoilCoefficientTable{bad}, std::invalid_argument);
+  bad.stall_spread = -0.01;
+  EXPECT_THROW(FoilCoefficientTable{bad}, std::invalid_argument);
   double max_s = 0, max_w = 0, drop_s = 0, drop_w = 0;
   for (double deg = 0.0; deg <= 60.0; deg += 0.05) {
     const double a = deg * kDeg, da = 0.05 * kDeg;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 
 namespace wavecat {
@@ -48,6 +50,9 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
   };
   std::vector<FoilCoefficients> raw(kIntervals + 1);
   for (int i = 0; i <= kIntervals; ++i) raw[i] = finite_span_coefficients(node_angle(i), p);
+  if (!(p.stall_spread >= 0.0) || !std::isfinite(p.stall_spread))
+    throw std::invalid_argument("foil stall spread = " + std::to_string(p.stall_spread) +
+                                " rad: must be finite and >= 0");
   if (p.stall_spread > 0.0) {
     // Spanwise spread of stall: Gaussian average of cl, cd, cm over alpha, on the periodic grid
     // (nodes 0 and kIntervals are the same angle, +-pi).
@@ -65,22 +70,31 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
     per[0].cl = 0.5 * (raw[0].cl + raw[kIntervals].cl);
     per[0].cd = 0.5 * (raw[0].cd + raw[kIntervals].cd);
     per[0].cm = 0.5 * (raw[0].cm + raw[kIntervals].cm);
+    // alpha_e at the seam on the -pi branch (the +pi side's value less 2 pi).
+    per[0].alpha_effective =
+        0.5 * (raw[0].alpha_effective + (raw[kIntervals].alpha_effective - 2.0 * M_PI));
     std::vector<FoilCoefficients> sm(raw);
     for (int i = 0; i < kIntervals; ++i) {
-      double cl = 0.0, cd = 0.0, cm = 0.0;
+      double cl = 0.0, cd = 0.0, cm = 0.0, ae = 0.0;
       for (int j = -half; j <= half; ++j) {
         const int k = ((i + j) % kIntervals + kIntervals) % kIntervals;
+        // alpha_e is odd like alpha but jumps by 2 pi at the seam: average it as an offset
+        // from the node's own angle so the wrap does not mix -pi and +pi.
+        const double shift = (i + j < 0) ? -2.0 * M_PI : (i + j >= kIntervals ? 2.0 * M_PI : 0.0);
         cl += w[j + half] * per[k].cl;
         cd += w[j + half] * per[k].cd;
         cm += w[j + half] * per[k].cm;
+        ae += w[j + half] * (per[k].alpha_effective + shift);
       }
       sm[i].cl = cl;
       sm[i].cd = cd;
       sm[i].cm = cm;
+      sm[i].alpha_effective = ae;
     }
     sm[kIntervals].cl = sm[0].cl;
     sm[kIntervals].cd = sm[0].cd;
     sm[kIntervals].cm = sm[0].cm;
+    sm[kIntervals].alpha_effective = sm[0].alpha_effective + 2.0 * M_PI;
     raw.swap(sm);
   }
   for (int i = 0; i <= kIntervals; ++i) {

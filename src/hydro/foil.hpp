@@ -21,8 +21,10 @@
 //    section drops abruptly (e.g. Torres & Mueller 2004, AIAA J. 42(5); Prandtl's lifting line
 //    with one effective angle cannot show this). Modelled as the average of the lifting-line
 //    coefficients over a Gaussian distribution of local angles with standard deviation
-//    stall_spread, applied to the table (a periodic convolution in alpha). Linear (attached)
-//    flow is unchanged by it; 0 = off, the lifting-line polar itself.
+//    stall_spread, applied to the table (a periodic convolution in alpha) to cl, cd, cm and
+//    alpha_e. Attached flow is nearly unchanged (cl/alpha at small angles +0.24 % at 5 deg,
+//    from the curvature of the polar toward stall); attached_slope() and the separation point's
+//    reference slope stay those of the lifting-line polar. 0 = off, the lifting-line polar.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -39,14 +41,15 @@ struct FoilModelParams {
   double span_efficiency = 0.9;  ///< e
   double lift_factor = 1.0;      ///< k_L, multiplier on lift (calibration)
   double drag_factor = 1.0;      ///< k_D, multiplier on section drag (calibration)
-  /// Standard deviation of the spanwise spread of local angle of attack, rad (see the header
-  /// comment; table only, 0 = off).
-  double stall_spread = 0.0;
   /// Test model: 2-D thin-airfoil theory, cl = 2 pi alpha, cd = cm = 0, no finite-span effects.
   bool thin_airfoil = false;
   /// When set (the simulator sets it, see foil_coefficient_table), circulatory_force reads the
   /// coefficients from this table instead of solving the lifting line at every call.
   std::shared_ptr<const FoilCoefficientTable> table;
+  /// Standard deviation of the spanwise spread of local angle of attack, rad (see the header
+  /// comment; table only, 0 = off). Last, so positional initialisers of the fields above keep
+  /// their meaning.
+  double stall_spread = 0.0;
 };
 
 struct FoilCoefficients {
@@ -65,8 +68,9 @@ FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p
 /// the table agrees with it to within 2e-4 where it is smooth and, at the stall break where the
 /// lifting-line solution drops by 0.6 in cl within 0.3 deg, stays between its neighbouring
 /// values (tested). Both are far inside the polar's own uncertainty. With stall_spread > 0 the
-/// node values of cl, cd and cm are the Gaussian average over alpha (periodic convolution on the
-/// 0.1 deg grid, kernel to +-3 sigma), and f_s is formed from the averaged cl.
+/// node values of cl, cd, cm and alpha_e are the Gaussian average over alpha (periodic
+/// convolution on the 0.1 deg grid, kernel to +-3 sigma), and f_s is formed from the averaged
+/// cl. Throws std::invalid_argument for a negative or non-finite stall_spread.
 class FoilCoefficientTable {
  public:
   explicit FoilCoefficientTable(const FoilModelParams& p);

@@ -28,15 +28,18 @@ inline void fast_sincos(double x, double& s, double& c) {
   constexpr double kShift = 6755399441055744.0;
   const double n = (x * kTwoOverPi + kShift) - kShift;
   const double r = ((x - n * P1) - n * P2) - n * P3;
-  const double r2 = r * r;
-  const double sr =
-      r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-      r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0 +
-      r2 * (1.0 / 355687428096000.0))))))));
-  const double cr =
-      1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-      r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 +
-      r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  // Taylor series evaluated by Estrin's scheme (pairs, then pairs of pairs): the same terms as
+  // Horner's rule with a third of its latency chain.
+  const double sp = ((-1.0 / 6 + r2 * (1.0 / 120)) + r4 * (-1.0 / 5040 + r2 * (1.0 / 362880))) +
+                    r8 * ((-1.0 / 39916800 + r2 * (1.0 / 6227020800.0)) +
+                          r4 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)));
+  const double sr = r + r * r2 * sp;
+  const double cp = ((-0.5 + r2 * (1.0 / 24)) + r4 * (-1.0 / 720 + r2 * (1.0 / 40320))) +
+                    r8 * (((-1.0 / 3628800 + r2 * (1.0 / 479001600.0)) +
+                           r4 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))) +
+                          r8 * (-1.0 / 6402373705728000.0));
+  const double cr = 1.0 + r2 * cp;
   // Quadrant: x = n pi/2 + r.
   const long q = static_cast<long>(n) & 3;
   switch (q) {

@@ -184,11 +184,12 @@ FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double a
   f.speed = Vm;
   f.separation = c.separation;
   if (p.table) f.cl_attached = p.table->attached_slope() * f.alpha;
-  f.lx = qS * Wz / Vm;
-  f.lz = -qS * Wx / Vm;
+  const double qS_V = qS / Vm;  // one division for the four components
+  f.lx = qS_V * Wz;
+  f.lz = -qS_V * Wx;
   // Drag along W, lift along W rotated by -90 deg: (Wz, -Wx) / |W|.
-  f.fx = qS * (c.cl * Wz + c.cd * Wx) / Vm;
-  f.fz = qS * (-c.cl * Wx + c.cd * Wz) / Vm;
+  f.fx = qS_V * (c.cl * Wz + c.cd * Wx);
+  f.fz = qS_V * (-c.cl * Wx + c.cd * Wz);
   f.moment = -c.cm * qS * chord;  // cm positive nose-up = negative about +y
   return f;
 }

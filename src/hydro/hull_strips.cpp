@@ -24,7 +24,10 @@ inline double sin_quadrant(double x) {
 void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
                 const StripMotion& m, StripForces& out) {
   const double hc = m.cos_theta, hs = m.sin_theta, thd = m.theta_dot;
-  const double rho = m.rho, g = m.g, rho_g = rho * g, w2 = m.omega_sq;
+  const double rho = m.rho, g = m.g, rho_g = rho * g;
+  // Reciprocals once per call: multiplications in the strip loop (divisions were a throughput
+  // limit of the vector kernel), the same in both paths.
+  const double inv_rho_g = 1.0 / rho_g, w2_2g = m.omega_sq / (2.0 * g);
   const double visc = 0.5 * rho * m.viscous_heave;
   for (int i = 0; i < s.n; ++i) {
     const double rx = s.rx[i], rz = s.rz[i];
@@ -37,7 +40,7 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     const double a_vp_z = -thd * thd * Rr_z;  // velocity-product (centripetal) acceleration
     // Hydrostatics + Froude-Krylov, nonlinear in the relative immersion: the section is immersed
     // to the dynamic-pressure head at its mean depth (Smith effect included through the decay).
-    const double h = f.p_dyn[i] / rho_g - z_keel;
+    const double h = f.p_dyn[i] * inv_rho_g - z_keel;
     double Fz = rho_g * section_area(sec, s.w[i], h) * s.dx[i];
     // Relative motion: heave added mass on the relative acceleration along the strip's path
     // (material derivative of w), radiation damping and quadratic viscous damping on the
@@ -48,7 +51,7 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     Fz += a33 * (Du_z - a_vp_z);
     // 2-D radiation damping b33 = rho g^2 A^2 / omega^3, A = 2 sin(omega^2 b/2g) exp(-omega^2 T/g)
     // (the exponential and 1/omega^3 are in the prefactor).
-    const double sn = sin_quadrant(std::min(0.5 * M_PI, w2 * s.bwl0[i] / (2.0 * g)));
+    const double sn = sin_quadrant(std::min(0.5 * M_PI, w2_2g * s.bwl0[i]));
     const double b33 = m.damping_prefactor * sn * sn * s.dx[i];
     Fz -= b33 * wr;
     Fz -= visc * s.bwl0[i] * std::abs(wr) * wr * s.dx[i];
@@ -85,7 +88,8 @@ __attribute__((target("avx2")))
 void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlow& f,
                    const StripMotion& m, StripForces& out) {
   const v4d hc = splat(m.cos_theta), hs = splat(m.sin_theta), thd = splat(m.theta_dot);
-  const double rho = m.rho, g = m.g, rho_g = rho * g, w2 = m.omega_sq;
+  const double rho = m.rho, g = m.g, rho_g = rho * g;
+  const double inv_rho_g = 1.0 / rho_g, w2_2g = m.omega_sq / (2.0 * g);  // as in strip_loop
   const double T = sec.draft;
   const double third_T = T / (sec.n + 1.0), G_full = 2.0 * T / 3.0;
   const double visc = 0.5 * rho * m.viscous_heave;
@@ -98,7 +102,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d z_keel = m.z + Rr_z;
     const v4d vx = m.u + thd * dpx, vz = m.w + thd * dpz;
     const v4d a_vp_z = -thd * thd * Rr_z;
-    const v4d h = load(f.p_dyn + i) / rho_g - z_keel;
+    const v4d h = load(f.p_dyn + i) * inv_rho_g - z_keel;
     // section_area(sec, w, h) for n = 2. Each select is written in the operand order of the
     // scalar code (std::min(a, b) = b < a ? b : a), so a NaN immersion propagates the same way.
     const v4d h0 = select(h <= 0.0, zero, h);
@@ -113,7 +117,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d Du_z = load(f.wt + i) + vx * load(f.wx + i) + vz * load(f.wz + i);
     const v4d a33 = load(s.a33dx + i);
     Fz += a33 * (Du_z - a_vp_z);
-    const v4d arg = w2 * bwl0 / (2.0 * g);
+    const v4d arg = w2_2g * bwl0;
     const v4d sn = sin_quadrant4(select(arg < 0.5 * M_PI, arg, splat(0.5 * M_PI)));
     const v4d b33 = m.damping_prefactor * sn * sn * dx;
     Fz -= b33 * wr;

@@ -17,6 +17,7 @@
 #include "calibration/reference_data.hpp"
 #include "calibration/uncertainty.hpp"
 #include "calibration/validation.hpp"
+#include "io/files.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
@@ -101,13 +102,7 @@ int run_calibrate(const CalibrateOptions& o) {
   const std::string report = !o.report.empty() ? o.report
                              : (std::filesystem::path(out).parent_path() / "REPORT.md").string();
   // Fail before the fit, not after it, when an output directory is missing.
-  for (const std::string& f : {out, report}) {
-    const std::filesystem::path dir = std::filesystem::path(f).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
-      throw std::invalid_argument(f + ": cannot write file (directory " + dir.string() +
-                                  " does not exist)");
-  }
+  for (const std::string& f : {out, report}) require_output_directory(f);
   FitResult r = calibrate(v, start, ref, cfg, fo);
   write_coefficients_file(out, r);
   write_fit_report(report, r);

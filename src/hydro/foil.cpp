@@ -37,7 +37,58 @@ FoilCoefficients finite_span_coefficients(double alpha, const FoilModelParams& p
   return out;
 }
 
+namespace {
+
+/// Spanwise spread of stall (FoilModelParams::stall_spread): the Gaussian average over alpha of
+/// cl, cd, cm and alpha_e at the table nodes (kIntervals + 1 nodes at spacing 2 pi / kIntervals,
+/// nodes 0 and kIntervals being the same angle, +-pi), a periodic convolution with the kernel cut
+/// at +-3 sigma.
+std::vector<FoilCoefficients> spread_over_span(const std::vector<FoilCoefficients>& raw,
+                                               double sigma) {
+  constexpr int N = FoilCoefficientTable::kIntervals;
+  const double h = 2.0 * M_PI / N;
+  const int half = static_cast<int>(std::ceil(3.0 * sigma / h));
+  std::vector<double> w(2 * half + 1);
+  double wsum = 0.0;
+  for (int j = -half; j <= half; ++j) {
+    const double x = j * h / sigma;
+    wsum += w[j + half] = std::exp(-0.5 * x * x);
+  }
+  for (double& x : w) x /= wsum;
+  // cl and cm are odd and cd even in alpha, and periodic; alpha_e is odd like alpha but jumps by
+  // 2 pi at the seam, so it is averaged on the branch of each node's own angle.
+  constexpr double FoilCoefficients::*kPeriodic[] = {&FoilCoefficients::cl, &FoilCoefficients::cd,
+                                                     &FoilCoefficients::cm};
+  // One period of nodes; the seam node takes the mean of its two one-sided values (alpha_e on
+  // the -pi branch: the +pi side's value less 2 pi).
+  std::vector<FoilCoefficients> per(raw.begin(), raw.end() - 1);
+  for (auto f : kPeriodic) per[0].*f = 0.5 * (raw[0].*f + raw[N].*f);
+  per[0].alpha_effective = 0.5 * (raw[0].alpha_effective + (raw[N].alpha_effective - 2.0 * M_PI));
+  std::vector<FoilCoefficients> sm(raw);
+  for (int i = 0; i < N; ++i) {
+    for (auto f : kPeriodic) {
+      double v = 0.0;
+      for (int j = -half; j <= half; ++j) v += w[j + half] * per[((i + j) % N + N) % N].*f;
+      sm[i].*f = v;
+    }
+    double ae = 0.0;
+    for (int j = -half; j <= half; ++j) {
+      const double shift = (i + j < 0) ? -2.0 * M_PI : (i + j >= N ? 2.0 * M_PI : 0.0);
+      ae += w[j + half] * (per[((i + j) % N + N) % N].alpha_effective + shift);
+    }
+    sm[i].alpha_effective = ae;
+  }
+  for (auto f : kPeriodic) sm[N].*f = sm[0].*f;
+  sm[N].alpha_effective = sm[0].alpha_effective + 2.0 * M_PI;
+  return sm;
+}
+
+}  // namespace
+
 FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
+  if (!(p_in.stall_spread >= 0.0) || !std::isfinite(p_in.stall_spread))
+    throw std::invalid_argument("foil stall spread = " + std::to_string(p_in.stall_spread) +
+                                " rad: must be finite and >= 0");
   FoilModelParams p = p_in;
   p.table = nullptr;
   const double h = 2.0 * M_PI / kIntervals;
@@ -50,53 +101,7 @@ FoilCoefficientTable::FoilCoefficientTable(const FoilModelParams& p_in) {
   };
   std::vector<FoilCoefficients> raw(kIntervals + 1);
   for (int i = 0; i <= kIntervals; ++i) raw[i] = finite_span_coefficients(node_angle(i), p);
-  if (!(p.stall_spread >= 0.0) || !std::isfinite(p.stall_spread))
-    throw std::invalid_argument("foil stall spread = " + std::to_string(p.stall_spread) +
-                                " rad: must be finite and >= 0");
-  if (p.stall_spread > 0.0) {
-    // Spanwise spread of stall: Gaussian average of cl, cd, cm over alpha, on the periodic grid
-    // (nodes 0 and kIntervals are the same angle, +-pi).
-    const int half = static_cast<int>(std::ceil(3.0 * p.stall_spread / h));
-    std::vector<double> w(2 * half + 1);
-    double wsum = 0.0;
-    for (int j = -half; j <= half; ++j) {
-      const double x = j * h / p.stall_spread;
-      wsum += w[j + half] = std::exp(-0.5 * x * x);
-    }
-    for (double& x : w) x /= wsum;
-    // One period of nodes; the seam node (+-pi) takes the mean of its two one-sided values, so
-    // the average stays odd in cl and cm and even in cd across the wrap.
-    std::vector<FoilCoefficients> per(raw.begin(), raw.end() - 1);
-    per[0].cl = 0.5 * (raw[0].cl + raw[kIntervals].cl);
-    per[0].cd = 0.5 * (raw[0].cd + raw[kIntervals].cd);
-    per[0].cm = 0.5 * (raw[0].cm + raw[kIntervals].cm);
-    // alpha_e at the seam on the -pi branch (the +pi side's value less 2 pi).
-    per[0].alpha_effective =
-        0.5 * (raw[0].alpha_effective + (raw[kIntervals].alpha_effective - 2.0 * M_PI));
-    std::vector<FoilCoefficients> sm(raw);
-    for (int i = 0; i < kIntervals; ++i) {
-      double cl = 0.0, cd = 0.0, cm = 0.0, ae = 0.0;
-      for (int j = -half; j <= half; ++j) {
-        const int k = ((i + j) % kIntervals + kIntervals) % kIntervals;
-        // alpha_e is odd like alpha but jumps by 2 pi at the seam: average it as an offset
-        // from the node's own angle so the wrap does not mix -pi and +pi.
-        const double shift = (i + j < 0) ? -2.0 * M_PI : (i + j >= kIntervals ? 2.0 * M_PI : 0.0);
-        cl += w[j + half] * per[k].cl;
-        cd += w[j + half] * per[k].cd;
-        cm += w[j + half] * per[k].cm;
-        ae += w[j + half] * (per[k].alpha_effective + shift);
-      }
-      sm[i].cl = cl;
-      sm[i].cd = cd;
-      sm[i].cm = cm;
-      sm[i].alpha_effective = ae;
-    }
-    sm[kIntervals].cl = sm[0].cl;
-    sm[kIntervals].cd = sm[0].cd;
-    sm[kIntervals].cm = sm[0].cm;
-    sm[kIntervals].alpha_effective = sm[0].alpha_effective + 2.0 * M_PI;
-    raw.swap(sm);
-  }
+  if (p.stall_spread > 0.0) raw = spread_over_span(raw, p.stall_spread);
   for (int i = 0; i <= kIntervals; ++i) {
     const double a = node_angle(i);
     const FoilCoefficients& c = raw[i];

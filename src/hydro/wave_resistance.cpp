@@ -34,12 +34,19 @@ double WaveResistanceTable::resistance(double u, double rho) const {
 
 namespace {
 
-template <class F>
-double simpson(F f, double a, double b, int n) {  // n even
-  const double h = (b - a) / n;
-  double s = f(a) + f(b);
-  for (int i = 1; i < n; ++i) s += f(a + i * h) * (i % 2 ? 4.0 : 2.0);
+/// Simpson's rule on n (even) intervals of width h from the node values fi(0..n).
+template <class Fi>
+double simpson_nodes(Fi fi, int n, double h) {
+  double s = fi(0) + fi(n);
+  for (int i = 1; i < n; ++i) s += fi(i) * (i % 2 ? 4.0 : 2.0);
   return s * h / 3.0;
+}
+
+/// Simpson's rule for f over [a, b] on n (even) intervals; the last node is b itself.
+template <class F>
+double simpson(F f, double a, double b, int n) {
+  const double h = (b - a) / n;
+  return simpson_nodes([&](int i) { return f(i == n ? b : a + i * h); }, n, h);
 }
 
 /// Wave angles advanced together by the Filon sums (two AVX2 registers).
@@ -110,6 +117,8 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
   // lambda = 1), 160 intervals.
   constexpr int kNt = 160;
   const double tmax = std::acosh(30.0), ht = tmax / kNt;
+  std::vector<double> lam(kNt + 1);  // lambda at the nodes, the same for every speed
+  for (int i = 0; i <= kNt; ++i) lam[i] = std::cosh(i == kNt ? tmax : 0.0 + i * ht);
   std::vector<double> f(kNt + 1);
   for (int iu = 0; iu < nu; ++iu) {
     const double U = t.u0 + iu * t.du, k0 = g / (U * U);
@@ -120,14 +129,11 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
     // chains, each with the operations of one: the table does not depend on the batching).
     for (int i0 = 0; i0 <= kNt; i0 += kBatch) {
       const int nb = std::min(kBatch, kNt + 1 - i0);
-      double lam[kBatch], k[kBatch], kk[kBatch], ch[kBatch], sh[kBatch], c0[kBatch], s0[kBatch],
-          X[kBatch];
+      double k[kBatch], kk[kBatch], ch[kBatch], sh[kBatch], c0[kBatch], s0[kBatch], X[kBatch];
       for (int b = 0; b < kBatch; ++b) {
         // Past the last node the lanes repeat it (computed, not used).
         const int i = i0 + std::min(b, nb - 1);
-        const double tt = i == kNt ? tmax : 0.0 + i * ht;
-        lam[b] = std::cosh(tt);
-        k[b] = k0 * lam[b];
+        k[b] = k0 * lam[i];
         kk[b] = k[b] * k[b];
         ch[b] = std::cos(k[b] * h);
         sh[b] = std::sin(k[b] * h);
@@ -141,7 +147,8 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
         double Xb = X[b] + -(wp[kNx] * c0[b] - wp[0] * 1.0) / k[b];
         Xb *= 2.0;
         // Z = int_{-T}^0 s(z) exp(k0 lam^2 z) dz, s = 1 - (-z/T)^n
-        const double a = k0 * lam[b] * lam[b];
+        const double lb = lam[i0 + b];
+        const double a = k0 * lb * lb;
         double Z;
         if (n == 2.0) {  // Wigley sections: closed form
           const double e = std::exp(-a * T);
@@ -154,13 +161,10 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
                       -T, 0.0, 60);
         }
         const double A = 0.5 * B * Xb * Z;
-        f[i0 + b] = A * A * lam[b] * lam[b];
+        f[i0 + b] = A * A * lb * lb;
       }
     }
-    // simpson(integrand, 0, tmax, kNt) on the stored values, in its order of summation.
-    double s = f[0] + f[kNt];
-    for (int i = 1; i < kNt; ++i) s += f[i] * (i % 2 ? 4.0 : 2.0);
-    const double I = s * ht / 3.0;
+    const double I = simpson_nodes([&](int i) { return f[i]; }, kNt, ht);
     const double R = 4.0 * rho * g * g / (M_PI * U * U) * I;
     t.cw[iu] = R / (0.5 * rho * U * U * S);
   }

@@ -28,12 +28,7 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     f.flush();
     if (!f) {
       std::remove(tmp.c_str());
-      // Name the usual cause: a directory that does not exist (or is not a directory).
-      const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-      std::error_code dec;
-      if (!dir.empty() && !std::filesystem::exists(dir, dec) && !dec)
-        throw std::runtime_error(path + ": cannot write file (directory " + dir.string() +
-                                 " does not exist)");
+      require_output_directory(path);  // names the usual cause
       throw std::runtime_error(path + ": cannot write file");
     }
   }
@@ -43,6 +38,17 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw std::runtime_error(path + ": cannot write file (" + ec.message() + ")");
   }
+}
+
+void require_output_directory(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (dir.empty() || std::filesystem::is_directory(dir, ec)) return;
+  const bool exists = std::filesystem::exists(dir, ec);
+  if (ec) return;  // cannot tell: leave the diagnosis to the write itself
+  throw std::runtime_error(path + ": cannot write file (" +
+                           (exists ? dir.string() + " is not a directory)"
+                                   : "directory " + dir.string() + " does not exist)"));
 }
 
 }  // namespace wavecat

@@ -49,19 +49,7 @@ class HingedSystem {
   }
 
   /// Constraint residual C(q), m.
-  VecC residual(const VecQ& q) const { return residual(q, rotations(q)); }
-
-  /// Constraint residual C(q), m, with the bodies' rotations R at q.
-  VecC residual(const VecQ& q, const Rotations& R) const {
-    VecC C;
-    for (int h = 0; h < NH; ++h) {
-      const Hinge& H = hinges[h];
-      const Vec2 pa = q.template segment<2>(3 * H.body_a) + R[H.body_a].apply(H.r_a);
-      const Vec2 pb = q.template segment<2>(3 * H.body_b) + R[H.body_b].apply(H.r_b);
-      C.template segment<2>(2 * h) = pa - pb;
-    }
-    return C;
-  }
+  VecC residual(const VecQ& q) const { return residual(q, hinge_ends(rotations(q))); }
 
   /// Solves S x = b in place for a symmetric positive definite S (NC = 2 NH) by a block LDL^T
   /// factorisation with the hinges' 2x2 blocks as pivots, each inverted in closed form: one
@@ -269,22 +257,22 @@ class HingedSystem {
   /// projection of velocities onto the constraint manifold. Returns the final |C|_inf.
   double project(VecQ& q, VecQ& qd, const VecQ& inv_mass, double tol = 1e-13,
                  int max_iter = 8) const {
-    // The products with C_q and W C_q^T (W = diag(inv_mass)) from the hinge ends, as in solve.
-    Rotations R = rotations(q);
-    VecC C = residual(q, R);
+    // The products with C_q and W C_q^T (W = diag(inv_mass)) from the hinge ends, as in solve;
+    // one set of ends per configuration gives the residual, the Newton step and, at the end,
+    // the velocity projection.
+    Ends ends = hinge_ends(rotations(q));
+    VecC C = residual(q, ends);
     for (int it = 0; it < max_iter && C.cwiseAbs().maxCoeff() > tol; ++it) {
-      const Ends ends = hinge_ends(R);
       VecC x = C;
       if (!cholesky_solve(weighted_schur(ends, inv_mass), x)) break;  // singular: leave q, the
                                                                        // residual check reports it
       VecQ dq = VecQ::Zero();
       add_weighted_transpose(ends, inv_mass, x, -1.0, dq);
       q += dq;
-      R = rotations(q);
-      C = residual(q, R);
+      ends = hinge_ends(rotations(q));
+      C = residual(q, ends);
       if (dq.cwiseAbs().maxCoeff() < tol) break;
     }
-    const Ends ends = hinge_ends(R);
     VecC x;
     for (int h = 0; h < NH; ++h) {  // C_q q'
       x[2 * h] = x[2 * h + 1] = 0.0;
@@ -304,6 +292,16 @@ class HingedSystem {
   }
 
  private:
+  /// C(q) from the hinge ends at q: the sum over both ends of sign (position + R r), m.
+  static VecC residual(const VecQ& q, const Ends& ends) {
+    VecC C;
+    for (int h = 0; h < NH; ++h) {
+      const End &A = ends[h][0], &B = ends[h][1];  // body a (sign +1), body b (sign -1)
+      C[2 * h] = (q[3 * A.body] + A.arm_x) - (q[3 * B.body] + B.arm_x);
+      C[2 * h + 1] = (q[3 * A.body + 1] + A.arm_z) - (q[3 * B.body + 1] + B.arm_z);
+    }
+    return C;
+  }
   /// S = C_q W C_q^T for W = diag(w): hinge blocks
   /// S_hk = sum over shared bodies of s_h s_k [w0 + w2 dx_h dx_k, w2 dx_h dz_k; w2 dz_h dx_k, w1 + w2 dz_h dz_k].
   static MatCC weighted_schur(const Ends& ends, const VecQ& w) {

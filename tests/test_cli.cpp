@@ -93,6 +93,7 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       {ok + "--vessel /nonexistent.toml", "/nonexistent.toml"},
       {ok + "--vessel " + quote(malformed), malformed + ":1:"},
       {ok + "--heading sideways", "--heading"},
+      {ok + "--duration -5", "--duration"},  // was taken for "not given" (found in session 5)
   };
   for (const Case& c : cases) {
     const Result r = wavecat("forecast " + c.args + " --json");

@@ -32,7 +32,7 @@ struct CaseOptions {
   std::string theory = "airy";
   double depth = WaveSpec{}.depth;
   double dt = RunOptions{}.dt;
-  double duration = -1;  // command-specific default
+  std::optional<double> duration;  // unset: the command's default (a given value is checked)
   double tow_speed = 0.0;
   CLI::Option* tow_option = nullptr;  // given or not
   std::string vessel_file;
@@ -80,7 +80,7 @@ CaseSpec make_case(const CaseOptions& o, double default_duration) {
   if (o.heading == "head") cs.wave.heading = Heading::Head;
   else if (o.heading == "following") cs.wave.heading = Heading::Following;
   else bad("--heading = " + o.heading + ": must be head or following");
-  apply_run_settings(o.depth, o.dt, o.duration < 0 ? default_duration : o.duration, o.theory, cs);
+  apply_run_settings(o.depth, o.dt, o.duration.value_or(default_duration), o.theory, cs);
   if (o.tow_option && o.tow_option->count() > 0) {
     if (!std::isfinite(o.tow_speed) || o.tow_speed < -5.0 || o.tow_speed > 10.0)
       bad("--tow-speed = " + num(o.tow_speed) + ": must be in [-5, 10] m/s");

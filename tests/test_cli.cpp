@@ -229,3 +229,18 @@ TEST(Cli, CalibrateIntoAMissingDirectoryFailsBeforeFittingAndNamesIt) {
   EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;  // no progress lines: nothing was fitted
   EXPECT_NE(r.err.find("no_such_dir/sub does not exist"), std::string::npos) << r.err;
 }
+
+// `simulate --out` and `sweep --out` into a missing directory fail with one line that names the
+// directory (they used to say only "cannot open for writing"), and leave no file behind.
+TEST(Cli, SimulateAndSweepIntoAMissingDirectoryNameIt) {
+  const std::string dir = temp_path("no_such_dir_out") + "/sub";
+  for (const std::string& cmd :
+       {std::string("simulate --wave-height 0.2 --wavelength 8 --duration 5 --out "),
+        std::string("sweep --wave-height 0.2 --wavelength 8 --out ")}) {
+    const Result r = wavecat(cmd + quote(dir + "/x.csv"));
+    EXPECT_EQ(r.status, 1) << cmd;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("no_such_dir_out/sub does not exist"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << cmd;
+  }
+}

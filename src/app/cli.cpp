@@ -11,6 +11,7 @@
 
 #include "app/case_options.hpp"
 #include "app/commands.hpp"
+#include "io/files.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/parameters.hpp"
@@ -178,6 +179,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   cs.run.stop_when_steady = false;
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
+  require_output_directory(out_path);  // names a missing directory before the run
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error(out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -17,7 +18,15 @@ class CheckedLineWriter {
   CheckedLineWriter(std::string option, const std::string& path, bool append, bool flush_each_line)
       : option_(std::move(option)), path_(path), flush_each_line_(flush_each_line) {
     f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
-    if (!f_) fail("cannot open for writing");
+    if (!f_) {
+      const int err = errno;
+      const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+      std::error_code ec;
+      if (!dir.empty() && !std::filesystem::exists(dir, ec) && !ec)
+        fail("cannot open for writing (directory " + dir.string() + " does not exist)", false);
+      errno = err;
+      fail("cannot open for writing");
+    }
   }
   CheckedLineWriter(const CheckedLineWriter&) = delete;
   CheckedLineWriter& operator=(const CheckedLineWriter&) = delete;
@@ -40,8 +49,8 @@ class CheckedLineWriter {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) {
-    const int err = errno;
+  [[noreturn]] void fail(const std::string& what, bool with_errno = true) {
+    const int err = with_errno ? errno : 0;
     throw std::runtime_error(option_ + " " + path_ + ": " + what +
                              (err ? std::string(" (") + std::strerror(err) + ")" : ""));
   }

@@ -149,8 +149,11 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     fb.x_threequarter = cch * (fp.cg - 0.75);
     fb.x_centroid = cch * (fp.cg - 0.42);  // NACA 00xx area centroid at 0.42 c
     fb.hinge_on_hull = Vec2(h.lcg - fp.x, m.design_waterline_z - fp.depth);
-    fb.polar = FoilModelParams{fp.span / fp.chord, c.foil_span_efficiency, c.foil_lift_slope,
-                               c.foil_drag};
+    fb.polar = FoilModelParams{};
+    fb.polar.aspect_ratio = fp.span / fp.chord;
+    fb.polar.span_efficiency = c.foil_span_efficiency;
+    fb.polar.lift_factor = c.foil_lift_slope;
+    fb.polar.drag_factor = c.foil_drag;
     fb.polar.stall_spread = c.foil_stall_spread;
     fb.polar.table = foil_coefficient_table(fb.polar);
     fb.stiffness = c.hinge_stiffness * fp.stiffness;

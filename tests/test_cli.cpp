@@ -94,6 +94,9 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       {ok + "--vessel " + quote(malformed), malformed + ":1:"},
       {ok + "--heading sideways", "--heading"},
       {ok + "--duration -5", "--duration"},  // was taken for "not given" (found in session 5)
+      // A tiny step ran 2.4e11 steps (a hang, found in session 6); so would a huge step count.
+      {ok + "--dt 1e-9", "--dt"},
+      {ok + "--dt 0.001 --duration 100000", "--duration / --dt"},
   };
   for (const Case& c : cases) {
     const Result r = wavecat("forecast " + c.args + " --json");

@@ -70,11 +70,14 @@ struct RK4Work {
 }  // namespace
 
 Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state) {
-  if (!(opt.dt > 0.0) || !std::isfinite(opt.dt) || opt.dt > 0.2)
-    throw std::invalid_argument("dt = " + std::to_string(opt.dt) + ": must be in (0, 0.2] s");
+  if (!(opt.dt >= kMinTimeStep) || !std::isfinite(opt.dt) || opt.dt > kMaxTimeStep)
+    throw std::invalid_argument("dt = " + std::to_string(opt.dt) + ": must be in [0.001, 0.2] s");
   if (!(opt.duration > 0.0) || !std::isfinite(opt.duration) || opt.duration > 1e5)
     throw std::invalid_argument("duration = " + std::to_string(opt.duration) +
                                 ": must be in (0, 100000] s");
+  if (opt.duration / opt.dt > kMaxSteps)
+    throw std::invalid_argument("duration / dt = " + std::to_string(opt.duration / opt.dt) +
+                                " steps: at most 20000000 per run");
   Summary sum;
   sum.wave_period = m.wave.period();
   const bool waves = m.wave.spec().height > 0.0;

@@ -20,6 +20,13 @@ class SimulationDiverged : public std::runtime_error {
   double time;
 };
 
+/// Allowed time steps, s: below 1 ms RK4 gains nothing here (0.02 s is within 0.002 m/s of
+/// 0.005 s) and a run becomes a hang (240 s at 1e-9 s is 2.4e11 steps), above 0.2 s it is unstable.
+constexpr double kMinTimeStep = 1e-3, kMaxTimeStep = 0.2;
+/// Most steps one run may take (duration / dt): ~1 min of computing, and a `simulate` CSV of a few
+/// GB; a longer request is refused instead of running for hours.
+constexpr double kMaxSteps = 2e7;
+
 struct RunOptions {
   /// Fixed time step, s. 0.05 s (~30 steps per encounter period): on the paper's 16 cells V_C
   /// changes by < 0.2 % (typically 0.05 %) from 0.06 to 0.03 s, except where the slow wander of

@@ -296,6 +296,19 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
     EXPECT_NE(bad.err.find("--resume"), std::string::npos) << bad.err;
     EXPECT_EQ(slurp(d / "full.csv"), text);
   }
+  // A file that is not a sweep's output (a mistyped --out) is refused, not overwritten (before
+  // session 6 a one-line "garbage" file was taken for a torn header and replaced).
+  for (const std::string foreign : {std::string("garbage\n"), std::string("H,lambda\n0.2,8\n0.3,8\n")}) {
+    {
+      std::ofstream f(d / "mine.csv", std::ios::binary | std::ios::trunc);
+      f << foreign;
+    }
+    const CliRun bad = run_wavecat(sweep + " --resume --out mine.csv", d);
+    EXPECT_NE(bad.rc, 0) << foreign;
+    EXPECT_TRUE(one_line(bad.err)) << bad.err;
+    EXPECT_NE(bad.err.find("not the output of a wavecat sweep"), std::string::npos) << bad.err;
+    EXPECT_EQ(slurp(d / "mine.csv"), foreign);
+  }
   // Without --resume an existing file is overwritten.
   const CliRun over = run_wavecat(sweep + " --out full.csv", d);
   ASSERT_EQ(over.rc, 0);

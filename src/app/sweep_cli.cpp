@@ -13,12 +13,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -29,6 +31,10 @@
 namespace wavecat::app {
 
 namespace {
+
+/// The first characters of every sweep output file (its comment line), checked by --resume.
+constexpr std::string_view kSweepCommentPrefix = "# wavecat sweep:";
+
 
 struct SweepOptions {
   std::vector<std::string> vary;
@@ -164,6 +170,16 @@ int cmd_sweep(const SweepOptions& o) {
   ExistingOutput existing;
   if (o.resume) {
     existing = read_existing_output(o.out);
+    // A file that is not a sweep's output (wrong --out) is refused rather than overwritten; a
+    // sweep killed before its two header lines were complete left a prefix of them.
+    if (std::ifstream head{o.out, std::ios::binary}) {
+      std::string start(kSweepCommentPrefix.size(), '\0');
+      head.read(start.data(), static_cast<std::streamsize>(start.size()));
+      start.resize(static_cast<std::size_t>(head.gcount()));
+      if (kSweepCommentPrefix.compare(0, start.size(), start) != 0)
+        throw std::runtime_error("--resume: " + o.out + ": not the output of a wavecat sweep (it does not start with '" +
+                                 std::string(kSweepCommentPrefix) + "'); remove the file or drop --resume");
+    }
     if (existing.has_header) {
       if (existing.header_line != header)
         throw std::runtime_error("--resume: " + o.out + ": header does not match this sweep's columns "
@@ -209,7 +225,7 @@ int cmd_sweep(const SweepOptions& o) {
 
   CheckedLineWriter w("--out", o.out, append, false);
   if (!append) {
-    w.line("# wavecat sweep: " + command_summary(o, spec, cases.size(), vessel_path, coef_path) +
+    w.line(std::string(kSweepCommentPrefix) + " " + command_summary(o, spec, cases.size(), vessel_path, coef_path) +
            " [fingerprint " + fingerprint + "]");
     w.line(header);
     w.flush();

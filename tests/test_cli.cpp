@@ -247,3 +247,19 @@ TEST(Cli, SimulateAndSweepIntoAMissingDirectoryNameIt) {
     EXPECT_FALSE(std::filesystem::exists(dir)) << cmd;
   }
 }
+
+// `optimise --out-vessel` into a missing directory fails before the first evaluation (it used to
+// fail only when writing the result, after the whole search): the --history file, opened just
+// before the search starts, is never created.
+TEST(Cli, OptimiseIntoAMissingDirectoryFailsBeforeSearching) {
+  const std::string dir = temp_path("no_such_dir_opt") + "/sub";
+  const std::string hist = temp_path("opt_history_never.csv");
+  std::filesystem::remove(hist);
+  const Result r = wavecat("optimise --vary foil1.x=0.3:1 --wave-height 0.2 --wavelength 8 --max-evals 50 --history " +
+                           quote(hist) + " --out-vessel " + quote(dir + "/v.toml"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("--out-vessel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no_such_dir_opt/sub does not exist"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(hist));
+}

@@ -23,6 +23,7 @@
 #include "app/line_writer.hpp"
 #include "design/optimise.hpp"
 #include "design/sweep.hpp"
+#include "io/files.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -190,6 +191,14 @@ std::string values_text(const OptimiseSpec& spec, const std::vector<double>& x) 
 int cmd_optimise(const OptimiseOptions& o) {
   std::string vessel_path, coef_path;
   const OptimiseSpec spec = make_spec(o, vessel_path, coef_path);
+  // A missing --out-vessel directory fails now, not after the whole optimisation.
+  if (!o.out_vessel.empty()) {
+    try {
+      require_output_directory(o.out_vessel);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string("--out-vessel ") + e.what());
+    }
+  }
 
   std::unique_ptr<CheckedLineWriter> hist;
   if (!o.history.empty()) {

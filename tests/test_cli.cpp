@@ -91,6 +91,7 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       {ok + "--set nosuch.param=1", "nosuch.param"},
       {ok + "--set foil1.chord=abc", "foil1.chord"},
       {ok + "--vessel /nonexistent.toml", "/nonexistent.toml"},
+      {ok + "--vessel " + quote(std::filesystem::temp_directory_path().string()), "is a directory, not a file"},
       {ok + "--vessel " + quote(malformed), malformed + ":1:"},
       {ok + "--heading sideways", "--heading"},
       {ok + "--duration -5", "--duration"},  // was taken for "not given" (found in session 5)

@@ -252,7 +252,7 @@ const std::set<std::string>& fit_dataset_names() {
 }  // namespace
 
 CalibrationConfig load_calibration_config(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": file not found");
+  require_regular_file(path);
   CalibrationConfig cfg;
   cfg.path = path;
   {

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <utility>
 
+#include "io/files.hpp"
 #include "vessel/vessel_io.hpp"
 
 namespace wavecat {
@@ -79,8 +80,7 @@ std::string joined_names(const std::vector<CsvColumn>& cols) {
 }  // namespace
 
 CsvTable read_csv_strict(const std::string& path, const std::vector<CsvColumn>& expected) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(path + ": file not found");
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open file");
 

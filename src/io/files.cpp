@@ -11,8 +11,15 @@ std::string toml_where(const std::string& path, const toml::source_region& r) {
   return path + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
 }
 
+void require_regular_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return;
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not a file");
+  throw std::runtime_error(path + ": file not found");
+}
+
 toml::table parse_toml_file(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(path + ": file not found");
+  require_regular_file(path);
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {

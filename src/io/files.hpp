@@ -17,6 +17,10 @@ toml::table parse_toml_file(const std::string& path);
 /// std::runtime_error "PATH: cannot write file (...)" on any failure.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+/// Throws std::runtime_error "PATH: file not found", or "PATH: is a directory, not a file", unless
+/// path names a regular file (or a link to one).
+void require_regular_file(const std::string& path);
+
 /// Throws std::runtime_error "PATH: cannot write file (directory DIR does not exist)" (or "(DIR is
 /// not a directory)") when the directory PATH would be written into is missing: the usual cause
 /// of a failed write, checked by write_file_atomically and, before long work whose result would

@@ -169,6 +169,21 @@ def sweep_param_csv(path):
     write(path, "\n".join(lines) + "\n")
 
 
+def sweep_param_many_csv(path):
+    """One varied parameter over a 5 x 5 (H, lambda) scatter: 25 lines, drawn without a legend
+    (coloured by H, with the mean over the sea states)."""
+    lines = ["# wavecat sweep: --vary foil1.x=0.4,0.8 --wave-height 0.1:0.3:0.05 "
+             "--wavelength 6:10:1 --heading head",
+             "case,wave_height_m,wavelength_m,heading,foil1.x," + SWEEP_RESULTS]
+    k = 0
+    for x in (0.4, 0.8):
+        for h in (0.1, 0.15, 0.2, 0.25, 0.3):
+            for lam in (6, 7, 8, 9, 10):
+                k += 1
+                lines.append(sweep_row(k, h, lam, "head", [x], 3 * h - 0.02 * lam - 0.2 * x))
+    write(path, "\n".join(lines) + "\n")
+
+
 def optimise_csv(path, names):
     lines = ["# wavecat optimise: objective=velocity_mean_mps (maximise), H=0.25 m, lambda=8 m",
              "evaluation,objective,best_objective,feasible," + ",".join(names)]
@@ -208,6 +223,10 @@ def main():
         p = os.path.join(d, "sweep_param.csv")
         sweep_param_csv(p)
         expect_pngs(p, d, ["param_foil1.stiffness", "speed_vs_height"])
+
+        p = os.path.join(d, "sweep_param_many.csv")
+        sweep_param_many_csv(p)
+        expect_pngs(p, d, ["param_foil1.x", "speed_map_foil1.x=0.4"])
 
         p = os.path.join(d, "opt2.csv")
         optimise_csv(p, ["foil1.x", "foil2.x"])

@@ -290,9 +290,13 @@ CalibrationConfig load_calibration_config(const std::string& path) {
           else cfg_error(path, rn, "force_window must be \"steady\" or \"startup\"");
         } else cfg_error(path, rn, "unknown key '" + n + "' in [run] (dt, duration, average_periods, depth, theory, force_window)");
       }
-      if (!(cfg.eval.dt >= kMinTimeStep && cfg.eval.dt <= kMaxTimeStep))
-        cfg_error(path, *t, "[run] dt must be in [0.001, 0.2] s");
+      // validate also runs the tank points at dt / 2 (time-step uncertainty), so dt and the step
+      // count are limited such that those runs stay within the simulator's range too.
+      if (!(cfg.eval.dt >= 2.0 * kMinTimeStep && cfg.eval.dt <= kMaxTimeStep))
+        cfg_error(path, *t, "[run] dt must be in [0.002, 0.2] s (validate also runs at dt/2)");
       if (!(cfg.eval.duration > 0 && cfg.eval.duration <= 1e5)) cfg_error(path, *t, "[run] duration must be in (0, 100000] s");
+      if (cfg.eval.duration / (0.5 * cfg.eval.dt) > kMaxSteps)
+        cfg_error(path, *t, "[run] duration / dt must be at most 10000000 steps (validate also runs at dt/2)");
       if (!(cfg.eval.depth >= 0.5 && cfg.eval.depth <= 1e4)) cfg_error(path, *t, "[run] depth must be in [0.5, 10000] m");
     } else if (k == "solver") {
       const toml::table* t = node.as_table();

@@ -296,8 +296,8 @@ TEST(Calibration, BrokenConfigurationGivesFileLineColumn) {
   // validate runs the tank points at dt / 2, so the configuration's dt keeps that run legal.
   write_text(p, "[run]\ndt = 0.001\n");
   expect_error([&] { load_calibration_config(p); }, p + ":1:1: ", "dt must be in [0.002, 0.2] s");
-  write_text(p, "[run]\ndt = 0.002\nduration = 30000\n");
-  expect_error([&] { load_calibration_config(p); }, p + ":1:1: ", "at most 10000000 steps");
+  write_text(p, "[run]\ndt = 0.01\nduration = 20000\n");
+  expect_error([&] { load_calibration_config(p); }, p + ":1:1: ", "at most 1000000 steps");
   write_text(p, "[run]\nforce_window = \"cfd\"\n");
   expect_error([&] { load_calibration_config(p); }, p + ":2:16: ", "force_window must be");
   std::remove(p.c_str());

@@ -263,4 +263,13 @@ TEST(Cli, OptimiseIntoAMissingDirectoryFailsBeforeSearching) {
   EXPECT_NE(r.err.find("--out-vessel"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no_such_dir_opt/sub does not exist"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(hist));
+  // An existing directory as --out-vessel is refused up front too.
+  const std::string adir = temp_path("opt_out_is_a_dir");
+  std::filesystem::create_directories(adir);
+  const Result d = wavecat("optimise --vary foil1.x=0.3:1 --wave-height 0.2 --wavelength 8 --max-evals 50 --history " +
+                           quote(hist) + " --out-vessel " + quote(adir));
+  EXPECT_EQ(d.status, 1);
+  EXPECT_NE(d.err.find("--out-vessel " + adir + ": is a directory"), std::string::npos) << d.err;
+  EXPECT_FALSE(std::filesystem::exists(hist));
+  std::filesystem::remove(adir);
 }

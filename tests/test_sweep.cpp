@@ -298,7 +298,8 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
   }
   // A file that is not a sweep's output (a mistyped --out) is refused, not overwritten (before
   // session 6 a one-line "garbage" file was taken for a torn header and replaced).
-  for (const std::string foreign : {std::string("garbage\n"), std::string("H,lambda\n0.2,8\n0.3,8\n")}) {
+  for (const std::string foreign : {std::string("garbage\n"), std::string("H,lambda\n0.2,8\n0.3,8\n"),
+                                     std::string("a,\"b\nc\n")}) {  // unbalanced quote: not parsed first
     {
       std::ofstream f(d / "mine.csv", std::ios::binary | std::ios::trunc);
       f << foreign;

@@ -180,7 +180,10 @@ def sweep_param_many_csv(path):
         for h in (0.1, 0.15, 0.2, 0.25, 0.3):
             for lam in (6, 7, 8, 9, 10):
                 k += 1
-                lines.append(sweep_row(k, h, lam, "head", [x], 3 * h - 0.02 * lam - 0.2 * x))
+                if x == 0.8 and h == 0.3 and lam == 10:  # one failed case: not in the mean
+                    lines.append(sweep_row(k, h, lam, "head", [x], 0, "diverged", "test"))
+                else:
+                    lines.append(sweep_row(k, h, lam, "head", [x], 3 * h - 0.02 * lam - 0.2 * x))
     write(path, "\n".join(lines) + "\n")
 
 

@@ -179,9 +179,13 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   cs.run.stop_when_steady = false;
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
-  require_output_directory(out_path);  // names a missing directory before the run
+  try {
+    require_output_directory(out_path);  // names a missing directory before the run
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("--out ") + e.what());
+  }
   std::ofstream f(tmp);
-  if (!f) throw std::runtime_error(out_path + ": cannot open for writing");
+  if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
     << " m, heading=" << o.heading << ", theory=" << o.theory << ", dt=" << cs.run.dt << " s\n";
   f << "t_s,x_m,u_mps,z_m,theta_deg,phi1_deg,phi2_deg,T1_N,T2_N,R_hull_N,hinge1_fx_N,hinge1_fz_N,"

@@ -5,9 +5,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
+
+#include "io/files.hpp"
 
 namespace wavecat::app {
 
@@ -20,10 +21,11 @@ class CheckedLineWriter {
     f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
     if (!f_) {
       const int err = errno;
-      const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-      std::error_code ec;
-      if (!dir.empty() && !std::filesystem::exists(dir, ec) && !ec)
-        fail("cannot open for writing (directory " + dir.string() + " does not exist)", false);
+      try {
+        require_output_directory(path);  // a missing or non-directory parent, named
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(option_ + " " + e.what());
+      }
       errno = err;
       fail("cannot open for writing");
     }
@@ -49,8 +51,8 @@ class CheckedLineWriter {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what, bool with_errno = true) {
-    const int err = with_errno ? errno : 0;
+  [[noreturn]] void fail(const std::string& what) {
+    const int err = errno;
     throw std::runtime_error(option_ + " " + path_ + ": " + what +
                              (err ? std::string(" (") + std::strerror(err) + ")" : ""));
   }

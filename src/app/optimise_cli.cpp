@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -198,6 +199,9 @@ int cmd_optimise(const OptimiseOptions& o) {
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string("--out-vessel ") + e.what());
     }
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.out_vessel, ec))
+      throw std::runtime_error("--out-vessel " + o.out_vessel + ": is a directory; give a file name");
   }
 
   std::unique_ptr<CheckedLineWriter> hist;

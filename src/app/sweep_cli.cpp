@@ -169,7 +169,6 @@ int cmd_sweep(const SweepOptions& o) {
   std::vector<bool> done(cases.size(), false);
   ExistingOutput existing;
   if (o.resume) {
-    existing = read_existing_output(o.out);
     // A file that is not a sweep's output (wrong --out) is refused rather than overwritten; a
     // sweep killed before its two header lines were complete left a prefix of them.
     if (std::ifstream head{o.out, std::ios::binary}) {
@@ -180,6 +179,7 @@ int cmd_sweep(const SweepOptions& o) {
         throw std::runtime_error("--resume: " + o.out + ": not the output of a wavecat sweep (it does not start with '" +
                                  std::string(kSweepCommentPrefix) + "'); remove the file or drop --resume");
     }
+    existing = read_existing_output(o.out);
     if (existing.has_header) {
       if (existing.header_line != header)
         throw std::runtime_error("--resume: " + o.out + ": header does not match this sweep's columns "

@@ -295,8 +295,10 @@ CalibrationConfig load_calibration_config(const std::string& path) {
       if (!(cfg.eval.dt >= 2.0 * kMinTimeStep && cfg.eval.dt <= kMaxTimeStep))
         cfg_error(path, *t, "[run] dt must be in [0.002, 0.2] s (validate also runs at dt/2)");
       if (!(cfg.eval.duration > 0 && cfg.eval.duration <= 1e5)) cfg_error(path, *t, "[run] duration must be in (0, 100000] s");
-      if (cfg.eval.duration / (0.5 * cfg.eval.dt) > kMaxSteps)
-        cfg_error(path, *t, "[run] duration / dt must be at most 10000000 steps (validate also runs at dt/2)");
+      // Every fitting run keeps its samples (40 bytes a step, on each thread): 1e6 steps (2e6 at
+      // validate's dt/2) is ~80 MB a thread, 80 x the shipped 300 s at 0.05 s.
+      if (cfg.eval.duration / cfg.eval.dt > 1e6)
+        cfg_error(path, *t, "[run] duration / dt must be at most 1000000 steps (every sample of a fitting run is kept)");
       if (!(cfg.eval.depth >= 0.5 && cfg.eval.depth <= 1e4)) cfg_error(path, *t, "[run] depth must be in [0.5, 10000] m");
     } else if (k == "solver") {
       const toml::table* t = node.as_table();

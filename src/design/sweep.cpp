@@ -1,5 +1,7 @@
 #include "design/sweep.hpp"
 
+#include "io/files.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "io/files.hpp"
 #include "sim/simulator.hpp"
 #include "vessel/parameters.hpp"
 
@@ -145,6 +148,11 @@ SweepParameter parse_vary(std::string_view text) {
 }
 
 std::vector<SeaState> read_sea_states(const std::string& path) {
+  try {
+    require_regular_file(path);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("--sea-states ") + e.what());
+  }
   std::ifstream f(path);
   if (!f) throw std::runtime_error("--sea-states " + path + ": cannot open");
   std::vector<SeaState> out;

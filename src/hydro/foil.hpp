@@ -47,8 +47,7 @@ struct FoilModelParams {
   /// coefficients from this table instead of solving the lifting line at every call.
   std::shared_ptr<const FoilCoefficientTable> table;
   /// Standard deviation of the spanwise spread of local angle of attack, rad (see the header
-  /// comment; table only, 0 = off). Last, so positional initialisers of the fields above keep
-  /// their meaning.
+  /// comment; table only, 0 = off).
   double stall_spread = 0.0;
 };
 

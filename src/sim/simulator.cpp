@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -70,13 +71,18 @@ struct RK4Work {
 }  // namespace
 
 Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state) {
+  auto g10 = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.10g", x);
+    return std::string(b);
+  };
   if (!(opt.dt >= kMinTimeStep) || !std::isfinite(opt.dt) || opt.dt > kMaxTimeStep)
-    throw std::invalid_argument("dt = " + std::to_string(opt.dt) + ": must be in [0.001, 0.2] s");
+    throw std::invalid_argument("dt = " + g10(opt.dt) + ": must be in [0.001, 0.2] s");
   if (!(opt.duration > 0.0) || !std::isfinite(opt.duration) || opt.duration > 1e5)
-    throw std::invalid_argument("duration = " + std::to_string(opt.duration) +
+    throw std::invalid_argument("duration = " + g10(opt.duration) +
                                 ": must be in (0, 100000] s");
   if (opt.duration / opt.dt > kMaxSteps)
-    throw std::invalid_argument("duration / dt = " + std::to_string(opt.duration / opt.dt) +
+    throw std::invalid_argument("duration / dt = " + g10(opt.duration / opt.dt) +
                                 " steps: at most 20000000 per run");
   Summary sum;
   sum.wave_period = m.wave.period();
@@ -297,7 +303,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (steady_index >= 0) first = std::min(first, steady_index - 1);
   }
   if (last - first < 1)
-    throw std::invalid_argument("duration = " + std::to_string(opt.duration) +
+    throw std::invalid_argument("duration = " + g10(opt.duration) +
                                 " s: too short for one whole encounter period after start-up");
   Window tot;
   tot.t0 = periods[first].t0;

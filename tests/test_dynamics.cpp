@@ -364,3 +364,26 @@ TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
   EXPECT_GT(s.hull_added_waves_mean, 0.0);
   EXPECT_LT(std::abs(s.hull_froude_krylov_mean), 0.05 * s.hull_resistance_mean);
 }
+
+// A stiff hinge damper (foil2.damping = 900 N m s/rad, inside the allowed [0, 1000]) decays at
+// c / I_hinge, which at the default 0.05 s step (0.08 s in the start-up) is beyond RK4's real-axis
+// stability limit: before session 6 the run diverged within 0.3 s ("foil1 hinge angle 84 deg:
+// through its stop") while at 0.01 s it sailed at 0.772 m/s. The simulator now splits every step
+// so that the hinge rate x substep <= 1. Reference: the same case at 0.01 s (measured 0.77222
+// against 0.77220 m/s at the default step); 0.5 % is the time-step budget of the forecast.
+TEST(ForecastStiffHinge, StiffDamperRunsAtTheDefaultStepAndMatchesASmallStep) {
+  auto v = [](double dt) {
+    CaseSpec cs = default_case(0.2, 8.0);
+    load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+    cs.vessel.foil[1].damping = 900.0;
+    cs.run.dt = dt;
+    const Summary s = forecast(cs).summary;
+    EXPECT_TRUE(s.steady) << dt;
+    return s.velocity_mean;
+  };
+  const double coarse = v(RunOptions{}.dt), fine = v(0.01);
+  std::cout << "[measured] foil2 damping 900 N m s/rad: V_C " << coarse << " m/s (default step), "
+            << fine << " m/s (0.01 s)\n";
+  EXPECT_GT(fine, 0.3);
+  EXPECT_LT(std::abs(coarse - fine) / fine, 0.005);
+}

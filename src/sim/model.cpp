@@ -166,6 +166,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     const double I_hinge = fb.inertia + fb.mass * d_cg * d_cg + fb.m55 + fb.m33 * d_mid * d_mid;
     fb.stop_damping = std::sqrt(fb.stop_stiffness * I_hinge);  // half of critical (2 sqrt(kI))
     fb.stop_omega = std::sqrt(fb.stop_stiffness / I_hinge);
+    fb.hinge_rate = std::max(fb.damping / I_hinge, std::sqrt(std::max(fb.stiffness, 0.0) / I_hinge));
     m.system.hinges[i] = Hinge{0, i + 1, fb.hinge_on_hull, Vec2(fb.x_pivot, 0.0)};
     vertical_mass += fb.mass + fb.m33;
   }

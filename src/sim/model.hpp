@@ -53,6 +53,10 @@ struct FoilBody {
   double stiffness = 0, neutral = 0, damping = 0, stop_angle = 0, stop_stiffness = 0;
   double stop_damping = 0;        ///< stop damping (half-critical with the pitch inertia about the hinge), N m s/rad
   double stop_omega = 0;          ///< natural frequency of the foil on its stop, sqrt(k_stop / I_hinge), rad/s
+  /// Fastest rate of the free hinge, max(c / I_hinge, sqrt(k / I_hinge)), 1/s: the overdamped
+  /// decay of a stiff damper or the spring's natural frequency (the simulator keeps rate x step
+  /// <= 1, see simulator.cpp).
+  double hinge_rate = 0;
 };
 
 struct Model {

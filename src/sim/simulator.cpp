@@ -143,8 +143,15 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   const double stop_substep =
       std::min({kStopSubstep, kStopOmegaStep / std::max(m.foils[0].stop_omega, 1e-9),
                 kStopOmegaStep / std::max(m.foils[1].stop_omega, 1e-9)});
-  const int nsub_stop =
-      std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9)));
+  // The free hinge's own rate (a stiff damper decays at c / I_hinge) keeps every step split so
+  // that rate x substep <= kStopOmegaStep as well: with foil2.damping = 900 N m s/rad the run
+  // from rest at 0.05 s diverged within 0.3 s (RK4's stability limit on the real axis is 2.8),
+  // at 0.01 s it sailed at 0.77 m/s. With the shipped hinges (rate ~2 /s) this is one substep.
+  const double hinge_rate = std::max(m.foils[0].hinge_rate, m.foils[1].hinge_rate);
+  const int nsub_free = std::clamp(static_cast<int>(std::ceil(dt * hinge_rate / kStopOmegaStep - 1e-9)),
+                                   1, kMaxStopSubsteps);
+  const int nsub_stop = std::max(
+      nsub_free, std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9))));
   // One RK4 step of length h from s (w.a1, w.r1 hold the derivative at s).
   auto rk4 = [&](State& st, double h) {
     w.s2 = st; w.s2.t = st.t + 0.5 * h;
@@ -190,8 +197,8 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       }
     };
     const bool near_stop = near_a_stop(s, kStopMargin);
-    advance(near_stop ? nsub_stop : 1);
-    if (!near_stop && nsub_stop > 1 && s.q.allFinite() && near_a_stop(s, 0.0)) {
+    advance(near_stop ? nsub_stop : nsub_free);
+    if (!near_stop && nsub_stop > nsub_free && s.q.allFinite() && near_a_stop(s, 0.0)) {
       s = s_start;
       w.a1 = a_start;
       w.r1 = r_start;

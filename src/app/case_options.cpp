@@ -42,12 +42,13 @@ void apply_run_settings(double depth, double dt, double duration, const std::str
   if (!std::isfinite(depth) || depth < 0.5 || depth > 10000.0)
     bad("--depth = " + format_g(depth) + ": must be in [0.5, 10000] m");
   if (!std::isfinite(dt) || dt < kMinTimeStep || dt > kMaxTimeStep)
-    bad("--dt = " + format_g(dt) + ": must be in [0.001, 0.2] s");
+    bad("--dt = " + format_g(dt) + ": must be in [" + format_g(kMinTimeStep) + ", " +
+        format_g(kMaxTimeStep) + "] s");
   if (!std::isfinite(duration) || duration <= 0.0 || duration > 1e5)
     bad("--duration = " + format_g(duration) + ": must be in (0, 100000] s");
   if (duration / dt > kMaxSteps)
     bad("--duration / --dt = " + format_g(duration / dt) +
-        " steps: at most 20000000 per run (a longer --dt or a shorter --duration)");
+        " steps: at most " + format_g(kMaxSteps) + " per run (a longer --dt or a shorter --duration)");
   cs.wave.depth = depth;
   if (theory == "airy") cs.wave.theory = WaveTheory::Airy;
   else if (theory == "stokes5") cs.wave.theory = WaveTheory::Stokes5;

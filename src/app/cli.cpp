@@ -179,11 +179,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   cs.run.stop_when_steady = false;
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
-  try {
-    require_output_directory(out_path);  // names a missing directory before the run
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string("--out ") + e.what());
-  }
+  require_output_directory(out_path, "--out");  // names a missing directory before the run
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength

@@ -21,11 +21,7 @@ class CheckedLineWriter {
     f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
     if (!f_) {
       const int err = errno;
-      try {
-        require_output_directory(path);  // a missing or non-directory parent, named
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error(option_ + " " + e.what());
-      }
+      require_output_directory(path, option_);  // a missing or non-directory parent, named
       errno = err;
       fail("cannot open for writing");
     }

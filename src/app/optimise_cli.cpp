@@ -194,11 +194,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   const OptimiseSpec spec = make_spec(o, vessel_path, coef_path);
   // A missing --out-vessel directory fails now, not after the whole optimisation.
   if (!o.out_vessel.empty()) {
-    try {
-      require_output_directory(o.out_vessel);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(std::string("--out-vessel ") + e.what());
-    }
+    require_output_directory(o.out_vessel, "--out-vessel");
     std::error_code ec;
     if (std::filesystem::is_directory(o.out_vessel, ec))
       throw std::runtime_error("--out-vessel " + o.out_vessel + ": is a directory; give a file name");

@@ -35,7 +35,6 @@ namespace {
 /// The first characters of every sweep output file (its comment line), checked by --resume.
 constexpr std::string_view kSweepCommentPrefix = "# wavecat sweep:";
 
-
 struct SweepOptions {
   std::vector<std::string> vary;
   std::string wave_height, wavelength, heading = "head";

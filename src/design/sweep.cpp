@@ -1,7 +1,5 @@
 #include "design/sweep.hpp"
 
-#include "io/files.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -148,11 +146,7 @@ SweepParameter parse_vary(std::string_view text) {
 }
 
 std::vector<SeaState> read_sea_states(const std::string& path) {
-  try {
-    require_regular_file(path);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string("--sea-states ") + e.what());
-  }
+  require_regular_file(path, "--sea-states");
   std::ifstream f(path);
   if (!f) throw std::runtime_error("--sea-states " + path + ": cannot open");
   std::vector<SeaState> out;

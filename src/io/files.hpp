@@ -18,13 +18,14 @@ toml::table parse_toml_file(const std::string& path);
 void write_file_atomically(const std::string& path, const std::string& text);
 
 /// Throws std::runtime_error "PATH: file not found", or "PATH: is a directory, not a file", unless
-/// path names a regular file (or a link to one).
-void require_regular_file(const std::string& path);
+/// path names a regular file (or a link to one). A non-empty `option` (the CLI option that named
+/// the file, "--sea-states") prefixes the message: "OPTION PATH: ...".
+void require_regular_file(const std::string& path, const std::string& option = "");
 
 /// Throws std::runtime_error "PATH: cannot write file (directory DIR does not exist)" (or "(DIR is
 /// not a directory)") when the directory PATH would be written into is missing: the usual cause
 /// of a failed write, checked by write_file_atomically and, before long work whose result would
-/// be lost, by its callers.
-void require_output_directory(const std::string& path);
+/// be lost, by its callers. `option` prefixes the message as for require_regular_file.
+void require_output_directory(const std::string& path, const std::string& option = "");
 
 }  // namespace wavecat

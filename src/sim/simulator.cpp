@@ -77,13 +77,14 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     return std::string(b);
   };
   if (!(opt.dt >= kMinTimeStep) || !std::isfinite(opt.dt) || opt.dt > kMaxTimeStep)
-    throw std::invalid_argument("dt = " + g10(opt.dt) + ": must be in [0.001, 0.2] s");
+    throw std::invalid_argument("dt = " + g10(opt.dt) + ": must be in [" + g10(kMinTimeStep) + ", " +
+                                g10(kMaxTimeStep) + "] s");
   if (!(opt.duration > 0.0) || !std::isfinite(opt.duration) || opt.duration > 1e5)
     throw std::invalid_argument("duration = " + g10(opt.duration) +
                                 ": must be in (0, 100000] s");
   if (opt.duration / opt.dt > kMaxSteps)
     throw std::invalid_argument("duration / dt = " + g10(opt.duration / opt.dt) +
-                                " steps: at most 20000000 per run");
+                                " steps: at most " + g10(kMaxSteps) + " per run");
   Summary sum;
   sum.wave_period = m.wave.period();
   const bool waves = m.wave.spec().height > 0.0;

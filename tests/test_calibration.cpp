@@ -153,6 +153,14 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
   EXPECT_EQ(cov->correlation(0, 1), r.correlation(0, 1));  // symmetric: order-free
   EXPECT_EQ(cov->eval.duration, 20.0);
   EXPECT_EQ(cov->eval.average_periods, 4);
+  // [envelope]: the sea states of the fitted cells (kCells: H 0.15-0.20 m, lambda 10-12 m, head).
+  const auto env = load_calibration_envelope(path);
+  ASSERT_TRUE(env.has_value());
+  EXPECT_EQ(env->wave_height_min, 0.15);
+  EXPECT_EQ(env->wave_height_max, 0.20);
+  EXPECT_EQ(env->wavelength_min, 10.0);
+  EXPECT_EQ(env->wavelength_max, 12.0);
+  EXPECT_EQ(env->headings, std::vector<Heading>{Heading::Head});
 
   // Propagation: sigma_V = sqrt(g' Sigma g) > 0 and finite.
   CaseSpec cs;

@@ -147,6 +147,7 @@ TEST(SweepCli, RowsEqualIndividualForecasts) {
   const auto cols = split_csv_line(ls[1]);
   std::vector<std::string> want = {"case", "wave_height_m", "wavelength_m", "heading", "foil1.stiffness"};
   for (const auto& kv : result_fields(ForecastResult{})) want.push_back(kv.first);
+  want.push_back("in_calibration_range");
   want.push_back("status");
   want.push_back("message");
   EXPECT_EQ(cols, want);

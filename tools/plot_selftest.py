@@ -113,15 +113,15 @@ SWEEP_RESULTS = ("velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,thru
                  "foil1_angle_min_deg,foil1_angle_max_deg,foil2_angle_min_deg,"
                  "foil2_angle_max_deg,wave_period_s,encounter_period_s,steady,time_to_steady_s,"
                  "constraint_residual_max_m,simulated_time_s,steps,rhs_evaluations,wall_time_ms,"
-                 "status,message")
+                 "in_calibration_range,status,message")
 
 
-def sweep_row(case, h, lam, heading, params, v, status="ok", message=""):
+def sweep_row(case, h, lam, heading, params, v, status="ok", message="", in_cal=""):
     res = [v, 60 * h / 0.25, 35 * h / 0.25, 25 * h / 0.25, 58 * h / 0.25, 0.1, 4, -15, 15, -15,
            15, 2.26, 1.5, 1, 40, 1e-9, 120, 6000, 24000, 35.0]
     cells = [str(case), "%g" % h, "%g" % lam, heading] + ["%g" % p for p in params]
     cells += ["%.6g" % r if status == "ok" else "" for r in res]
-    cells += [status, '"%s"' % message if "," in message else message]
+    cells += [in_cal, status, '"%s"' % message if "," in message else message]
     return ",".join(cells)
 
 
@@ -134,7 +134,8 @@ def sweep_map_csv(path):
         for lam in (6, 8, 10):
             k += 1
             v = 0.2 + 4 * (h - 0.15) - 0.02 * (lam - 6)
-            lines.append(sweep_row(k, h, lam, "head", [], v))
+            # H = 0.25 m outside the calibration envelope: the map outlines the rest.
+            lines.append(sweep_row(k, h, lam, "head", [], v, in_cal="0" if h > 0.2 else "1"))
     lines.append(sweep_row(k + 1, 0.3, 12, "head", [], 0, "diverged",
                            "simulation diverged at t = 3.2 s, foil #1"))
     write(path, "\n".join(lines) + "\n")

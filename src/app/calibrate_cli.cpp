@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "app/case_options.hpp"
 #include "calibration/calibration.hpp"
+#include "calibration/envelope.hpp"
 #include "calibration/reference_data.hpp"
 #include "calibration/uncertainty.hpp"
 #include "calibration/validation.hpp"
@@ -327,6 +329,12 @@ std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::strin
   } catch (const std::exception&) {
     return std::nullopt;  // a perturbed run diverged: no band rather than no forecast
   }
+}
+
+std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file) {
+  const std::string cf = coefficients_file.empty() ? default_coefficients_path() : coefficients_file;
+  if (coefficients_file.empty() && !std::filesystem::exists(cf)) return std::nullopt;
+  return load_calibration_envelope(cf);  // malformed table: an error
 }
 
 }  // namespace wavecat::app

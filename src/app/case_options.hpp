@@ -1,12 +1,14 @@
 #pragma once
 // Case set-up shared by every command that runs the model (forecast, simulate, sweep, ...): the
 // same files, --set handling and one-line checks, so the commands cannot drift apart.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "calibration/envelope.hpp"
 #include "sim/forecast.hpp"
 
 namespace wavecat::app {
@@ -30,6 +32,11 @@ void apply_run_settings(double depth, double dt, double duration, const std::str
                         CaseSpec& cs);
 
 std::string format_g(double x, int digits = 10);
+
+/// The [envelope] of the coefficients file a command uses (default calibration/coefficients.toml
+/// when it exists); nullopt when there is no file or it has no [envelope]. A malformed table is
+/// a one-line std::runtime_error. Defined in app/calibrate_cli.cpp.
+std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file);
 
 /// The `forecast --json` object: result_fields() with `steady` as a bool, step counts as
 /// integers and NaN (e.g. time_to_steady_s when not steady) as null.

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "calibration/envelope.hpp"
 #include "app/case_options.hpp"
 #include "app/commands.hpp"
 #include "io/files.hpp"
@@ -157,8 +158,37 @@ int cmd_params(bool json, const CaseOptions& o) {
   return 0;
 }
 
+/// Whether the case's sea state lies inside the envelope of the coefficients file (nullopt: the
+/// file has no [envelope], or there is no coefficients file) and the note that goes with it.
+struct RangeCheck {
+  std::optional<bool> inside;
+  std::string note;  ///< why outside, or the envelope when inside
+};
+RangeCheck check_calibration_range(const CaseSpec& cs, const CaseOptions& o) {
+  RangeCheck rc;
+  const auto env = coefficients_envelope(o.coefficients_file);
+  if (!env) return rc;
+  const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
+  rc.inside = why.empty();
+  rc.note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
+  return rc;
+}
+
+void add_range_json(nlohmann::ordered_json& j, const RangeCheck& rc) {
+  j["in_calibration_range"] = rc.inside ? nlohmann::ordered_json(*rc.inside) : nlohmann::ordered_json(nullptr);
+  j["calibration_range_note"] = rc.inside ? nlohmann::ordered_json(rc.note) : nlohmann::ordered_json(nullptr);
+}
+
+void print_range(const RangeCheck& rc) {
+  if (!rc.inside) return;
+  std::cout << "  " << std::left << std::setw(28) << "calibration range" << std::right << std::setw(12)
+            << (*rc.inside ? "inside" : "OUTSIDE") << "  "
+            << (*rc.inside ? "(" + rc.note + ")" : rc.note + ": coefficients extrapolated") << "\n";
+}
+
 int cmd_forecast(const CaseOptions& o) {
   CaseSpec cs = make_case(o, RunOptions{}.duration);
+  const RangeCheck range = check_calibration_range(cs, o);  // a malformed [envelope] fails first
   const ForecastResult r = forecast(cs);
   // The +-1 sigma band costs 12 perturbed forecasts (~0.2 s on 2 cores); --no-band skips it.
   const std::optional<double> vstd =
@@ -166,10 +196,12 @@ int cmd_forecast(const CaseOptions& o) {
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
     j["velocity_std_mps"] = vstd ? nlohmann::ordered_json(*vstd) : nlohmann::ordered_json(nullptr);
+    add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
   } else {
     print_table(cs, r);
     if (vstd) std::cout << "  V_C +- 1 sigma (coefficient covariance): +- " << num(*vstd, 3) << " m/s\n";
+    print_range(range);
   }
   return 0;
 }
@@ -180,6 +212,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
   require_output_directory(out_path, "--out");  // names a missing directory before the run
+  const RangeCheck range = check_calibration_range(cs, o);
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
@@ -198,8 +231,15 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
       << out.hull_froude_krylov_x << '\n';
   };
   ForecastResult r;
+  // A wave-locked run (surf-riding) has no summary, but its time history is complete and is what
+  // shows the capture, so it is kept and the error names it.
+  std::optional<std::string> locked;
   try {
-    r = forecast(cs);
+    try {
+      r = forecast(cs);
+    } catch (const WaveLocked& e) {
+      locked = e.what();
+    }
     f.flush();
     if (!f) throw std::runtime_error(out_path + ": write failed");
     f.close();
@@ -214,9 +254,14 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
     std::remove(tmp.c_str());
     throw std::runtime_error(out_path + ": cannot write (" + ec.message() + ")");
   }
-  if (o.json) std::cout << result_json(r).dump(2) << "\n";
-  else {
+  if (locked) throw WaveLocked(*locked + " (time history written to " + out_path + ")");
+  if (o.json) {
+    nlohmann::ordered_json j = result_json(r);
+    add_range_json(j, range);
+    std::cout << j.dump(2) << "\n";
+  } else {
     print_table(cs, r);
+    print_range(range);
     std::cout << "  time history written to " << out_path << "\n";
   }
   return 0;

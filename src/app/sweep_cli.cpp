@@ -159,6 +159,7 @@ int cmd_sweep(const SweepOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   std::string vessel_path, coef_path;
   spec.base = make_base_case(o, vessel_path, coef_path);
+  spec.envelope = coefficients_envelope(o.coefficients_file);  // app/calibrate_cli.cpp
   const std::vector<SweepCase> cases = expand_cases(spec);
   const std::string header = csv_header(spec);
   const std::vector<std::string> columns = csv_columns(spec);

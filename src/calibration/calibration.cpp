@@ -1008,6 +1008,26 @@ const char* theory_name(WaveTheory t) { return t == WaveTheory::Airy ? "airy" : 
 
 }  // namespace
 
+CalibrationEnvelope fit_envelope(const FitResult& r) {
+  CalibrationEnvelope e;
+  bool any = false;
+  for (const ResidualRow& row : r.residuals) {
+    if (!row.used) continue;
+    if (!any) {
+      e.wave_height_min = e.wave_height_max = row.wave_height;
+      e.wavelength_min = e.wavelength_max = row.wavelength;
+      any = true;
+    }
+    e.wave_height_min = std::min(e.wave_height_min, row.wave_height);
+    e.wave_height_max = std::max(e.wave_height_max, row.wave_height);
+    e.wavelength_min = std::min(e.wavelength_min, row.wavelength);
+    e.wavelength_max = std::max(e.wavelength_max, row.wavelength);
+  }
+  if (!any) throw std::runtime_error("calibrate: no reference point was used in the fit");
+  e.headings = {r.eval.heading};
+  return e;
+}
+
 void write_coefficients_file(const std::string& path, const FitResult& r) {
   std::ostringstream o;
   o << "# Model coefficients fitted by `wavecat calibrate` (src/calibration/calibration.cpp) to the\n"
@@ -1016,7 +1036,8 @@ void write_coefficients_file(const std::string& path, const FitResult& r) {
        "# [coef] holds every coefficient (fitted ones and the rest at their values during the fit);\n"
        "# [sigma] the standard deviation of each identifiable fitted coefficient (ceres::Covariance,\n"
        "# scaled by the residual spread); [correlation] the correlation matrix of those, one array per\n"
-       "# coefficient in the order of `names`; [identifiable] true/false per fitted coefficient.\n\n";
+       "# coefficient in the order of `names`; [identifiable] true/false per fitted coefficient;\n"
+       "# [envelope] the sea states of the fitted points (forecasts outside it extrapolate).\n\n";
   o << "[coef]\n";
   Vessel dv;
   for (const auto& p : parameter_table()) {
@@ -1074,6 +1095,7 @@ void write_coefficients_file(const std::string& path, const FitResult& r) {
   o << "theory = " << toml_string(theory_name(r.eval.theory)) << "\n";
   o << "force_window = "
     << toml_string(r.eval.force_window == ForceWindow::StartUp ? "startup" : "steady") << "\n";
+  o << "\n" << envelope_toml(fit_envelope(r));
   o << "\n[data]\n";
   for (const std::string d : {"cfd_velocity", "cfd_thrust", "cfd_resistance", "tank_velocity"}) {
     const DatasetStats s = stats_of(r, d);

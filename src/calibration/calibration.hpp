@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 
+#include "calibration/envelope.hpp"
 #include "calibration/reference_data.hpp"
 #include "sim/model.hpp"
 #include "vessel/vessel.hpp"
@@ -207,8 +208,12 @@ std::vector<std::pair<double, double>> cells_of(const ReferenceSet& ref,
 /// Model value of a dataset at a cell output (V_C for the velocity sets, T_S, R_hull).
 double model_value(const std::string& dataset, const CellOutput& c);
 
+/// The sea states of the reference points used in the fit (ResidualRow::used), heading from the
+/// run options: what forecasts are checked against (calibration/envelope.hpp).
+CalibrationEnvelope fit_envelope(const FitResult& r);
+
 /// Writes calibration/coefficients.toml ([coef], [sigma], [correlation], [identifiable], [fit],
-/// [data]) with %.17g numbers, atomically (temporary file + rename).
+/// [envelope], [data]) with %.17g numbers, atomically (temporary file + rename).
 void write_coefficients_file(const std::string& path, const FitResult& r);
 
 /// Writes the Markdown report with the residual of every case, atomically.

@@ -471,6 +471,7 @@ std::vector<std::string> csv_columns(const SweepSpec& spec) {
   if (!spec.sea_states.empty()) cols.push_back("weight");
   for (const auto& p : spec.parameters) cols.push_back(p.name);
   for (const auto& kv : result_fields(ForecastResult{})) cols.push_back(kv.first);
+  cols.push_back("in_calibration_range");
   cols.push_back("status");
   cols.push_back("message");
   return cols;
@@ -503,6 +504,10 @@ std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome
     row += ',';
     if (o.status == CaseStatus::Ok) row += format_value(kv.second);
   }
+  row += ',';
+  // A property of the sea state, so known for failed cases too.
+  if (spec.envelope)
+    row += outside_envelope(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading).empty() ? "1" : "0";
   row += ',';
   row += status_name(o.status);
   row += ',';
@@ -545,6 +550,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   num(b.run.stop_when_steady);
   num(b.run.average_periods);
   num(b.run.steady_tolerance);
+  if (spec.envelope) add(envelope_toml(*spec.envelope));  // decides in_calibration_range
   num(static_cast<double>(cases.size()));
   for (const auto& c : cases)
     for (const auto& f : csv_case_fields(spec, c)) add(f);

@@ -17,8 +17,10 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <optional>
 #include <vector>
 
+#include "calibration/envelope.hpp"
 #include "sim/forecast.hpp"
 #include "waves/regular_wave.hpp"
 
@@ -53,6 +55,9 @@ struct SweepSpec {
   /// When non-empty: the sea states (with weights) replace the product above, and the CSV gets a
   /// `weight` column.
   std::vector<SeaState> sea_states;
+  /// Sea states the coefficients were fitted to (the coefficients file's [envelope]); when set,
+  /// the CSV's `in_calibration_range` column is 1 or 0 per case, otherwise empty.
+  std::optional<CalibrationEnvelope> envelope;
 };
 
 struct SweepCase {

@@ -301,6 +301,27 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // ---- averages over whole periods
   int first, last;  // [first, last)
   const int n = static_cast<int>(periods.size());
+  // Waves that stopped passing the boat: averaging the last completed periods would report a
+  // state long gone (a boat captured by a following wave after its start-up), and with none
+  // completed the error below would blame the duration. Checked after the ramp, over at least
+  // ten wave periods and three times the longest completed period, so a boat slipping slowly
+  // through long encounter periods still gets its average.
+  if (waves) {
+    const double since = s.t - (n > 0 ? periods.back().t1 : std::max(initial.t, ramp_end));
+    double longest = 0.0;
+    for (const Window& p : periods) longest = std::max(longest, p.length());
+    if (since > 10.0 * sum.wave_period && since > 3.0 * longest) {
+      const double c = om / k, v = dir * s.qd[0];  // both along the waves' direction of travel
+      char b[400];
+      std::snprintf(b, sizeof b,
+                    "the waves stopped passing the boat: no encounter period completed in the last "
+                    "%.1f s (t = %.1f-%.1f s); it moves with them at %.3f m/s against their "
+                    "celerity %.3f m/s (%s), so there is no encounter period to average over, and "
+                    "the model's wave forces are formulated for waves passing the hull",
+                    since, s.t - since, s.t, v, c, v > 1.005 * c ? "overtaking them" : "surf-riding");
+      throw WaveLocked(b);
+    }
+  }
   if (steady_index >= 0 && n > steady_index) {
     first = steady_index;
     last = opt.stop_when_steady ? std::min(n, steady_index + window_periods) : n;

@@ -20,6 +20,15 @@ class SimulationDiverged : public std::runtime_error {
   double time;
 };
 
+/// A run in which the waves stop passing the boat: it rides with them at their celerity
+/// (surf-riding in following seas) or overtakes them, so the encounter phase stops advancing and
+/// no encounter period completes to average over. Not a divergence; outside what the model
+/// describes (its wave forces are formulated for waves passing the hull).
+class WaveLocked : public std::runtime_error {
+ public:
+  explicit WaveLocked(const std::string& what) : std::runtime_error(what) {}
+};
+
 /// Allowed time steps, s: below 1 ms RK4 gains nothing here (0.02 s is within 0.002 m/s of
 /// 0.005 s) and a run becomes a hang (240 s at 1e-9 s is 2.4e11 steps), above 0.2 s it is unstable.
 constexpr double kMinTimeStep = 1e-3, kMaxTimeStep = 0.2;
@@ -72,7 +81,8 @@ struct Summary {
 };
 
 /// Runs from `initial` (normally rest_state(model)) for up to opt.duration seconds after
-/// initial.t. Throws SimulationDiverged. `final_state` (optional) receives the last state.
+/// initial.t. Throws SimulationDiverged, WaveLocked (no encounter period for the last ten wave
+/// periods and three times the longest completed one). `final_state` (optional) receives the last state.
 Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state = nullptr);
 
 /// The vessel at rest in its static equilibrium, at x = 0, t = 0.

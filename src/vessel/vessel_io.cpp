@@ -36,13 +36,13 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
     // Coefficient files carry fit results besides [coef]: these tables are read by calibration
     // and validation code, and skipped here. Any other table is a typo and an error.
     if (coefficients_file && section.str() != "coef") {
-      static const char* kMeta[] = {"fit", "sigma", "correlation", "identifiable", "data"};
+      static const char* kMeta[] = {"fit", "sigma", "correlation", "identifiable", "envelope", "data"};
       bool known = false;
       for (const char* m : kMeta) known = known || section.str() == m;
       if (!known)
         throw std::runtime_error(where(path, node.source()) + ": unknown table [" +
                                  std::string(section.str()) +
-                                 "] (coefficient files hold [coef], [sigma], [correlation], [fit], [identifiable], [data])");
+                                 "] (coefficient files hold [coef], [sigma], [correlation], [fit], [identifiable], [envelope], [data])");
       continue;
     }
     for (auto&& [key, val] : *sec) {

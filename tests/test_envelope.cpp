@@ -1,0 +1,203 @@
+// The calibration envelope (calibration/envelope.hpp): calibrate writes the sea states it fitted,
+// forecast / simulate / sweep say whether a case lies inside them; and runs in which the waves
+// stop passing the boat (surf-riding in following seas) say so instead of blaming the duration.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "calibration/envelope.hpp"
+#include "design/sweep.hpp"
+#include "sim/forecast.hpp"
+#include "support/cli_test_support.hpp"
+#include "vessel/vessel_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace wavecat;
+
+namespace {
+
+using wavecat_test::CliRun;
+using wavecat_test::run_wavecat;
+using wavecat_test::slurp;
+
+fs::path scratch() { return wavecat_test::scratch("wavecat_envelope"); }
+
+CalibrationEnvelope paper_envelope() {
+  CalibrationEnvelope e;
+  e.wave_height_min = 0.15;
+  e.wave_height_max = 0.3;
+  e.wavelength_min = 6;
+  e.wavelength_max = 12;
+  e.headings = {Heading::Head};
+  return e;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+}  // namespace
+
+// The paper's grid (Tables 9-13) spans H = 0.15-0.30 m and lambda = 6-12 m in head seas.
+TEST(Envelope, InsideAtTheGridCornersIncludingSweepRoundOff) {
+  const CalibrationEnvelope e = paper_envelope();
+  EXPECT_EQ(outside_envelope(e, 0.15, 6, Heading::Head), "");
+  EXPECT_EQ(outside_envelope(e, 0.3, 12, Heading::Head), "");
+  // 0.05:0.5:0.05 and 0.15 + 0.15 give these neighbours of the fitted corners.
+  EXPECT_EQ(outside_envelope(e, 0.15000000000000002, 6, Heading::Head), "");
+  EXPECT_EQ(outside_envelope(e, 0.30000000000000004, 12, Heading::Head), "");
+  EXPECT_EQ(outside_envelope(e, 0.22, 9.5, Heading::Head), "");
+}
+
+TEST(Envelope, OutsideNamesEveryQuantityOutside) {
+  const CalibrationEnvelope e = paper_envelope();
+  EXPECT_EQ(outside_envelope(e, 0.25, 4, Heading::Head), "lambda = 4 m is below the fitted 6-12 m");
+  EXPECT_EQ(outside_envelope(e, 0.5, 13, Heading::Following),
+            "H = 0.5 m is above the fitted 0.15-0.3 m; lambda = 13 m is above the fitted 6-12 m; "
+            "following seas were not in the fit");
+  EXPECT_EQ(outside_envelope(e, 0.149, 8, Heading::Head), "H = 0.149 m is below the fitted 0.15-0.3 m");
+  EXPECT_EQ(describe_envelope(e), "H 0.15-0.3 m, lambda 6-12 m, head seas");
+}
+
+TEST(Envelope, TomlRoundTripsAndMalformedTablesNameFileLineAndKey) {
+  const fs::path d = scratch();
+  const CalibrationEnvelope e = paper_envelope();
+  write(d / "c.toml", "[coef]\nform_factor = 0.2\n\n" + envelope_toml(e));
+  const auto back = load_calibration_envelope((d / "c.toml").string());
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->wave_height_min, 0.15);
+  EXPECT_EQ(back->wave_height_max, 0.3);
+  EXPECT_EQ(back->wavelength_min, 6);
+  EXPECT_EQ(back->wavelength_max, 12);
+  ASSERT_EQ(back->headings.size(), 1u);
+  EXPECT_EQ(back->headings[0], Heading::Head);
+  // A coefficients file is still a valid coefficients file with the table in it.
+  Vessel v;
+  Coefficients c;
+  EXPECT_NO_THROW(load_parameter_file((d / "c.toml").string(), true, v, c));
+
+  write(d / "none.toml", "[coef]\nform_factor = 0.2\n");
+  EXPECT_FALSE(load_calibration_envelope((d / "none.toml").string()).has_value());
+
+  auto error_of = [&](const std::string& text) {
+    write(d / "bad.toml", text);
+    try {
+      load_calibration_envelope((d / "bad.toml").string());
+    } catch (const std::runtime_error& ex) {
+      return std::string(ex.what());
+    }
+    return std::string("no error");
+  };
+  const std::string f = (d / "bad.toml").string();
+  EXPECT_EQ(error_of("[envelope]\nwave_height_m = [0.3, 0.15]\nwavelength_m = [6, 12]\nheadings = [\"head\"]\n"),
+            f + ":2:17: [envelope] wave_height_m must be a [min, max] pair of numbers in m with 0 < min <= max");
+  EXPECT_EQ(error_of("[envelope]\nwave_height_m = [0.15, 0.3]\nheadings = [\"head\"]\n"),
+            f + ":1:1: [envelope] wavelength_m: missing (a [min, max] pair in m)");
+  EXPECT_EQ(error_of("[envelope]\nwave_height_m = [0.15, 0.3]\nwavelength_m = [6, 12]\nheadings = [\"beam\"]\n"),
+            f + ":4:13: [envelope] headings: each entry must be \"head\" or \"following\"");
+  EXPECT_EQ(error_of("[envelope]\nwave_height = [0.15, 0.3]\n"),
+            f + ":2:15: [envelope] unknown key 'wave_height' (wave_height_m, wavelength_m, headings)");
+}
+
+// The shipped coefficients carry the envelope of the fit that made them: every reference point
+// used (the 16 CFD cells and the tank points, all head seas).
+TEST(Envelope, ShippedCoefficientsCarryThePaperGrid) {
+  const auto e = load_calibration_envelope(default_coefficients_path());
+  ASSERT_TRUE(e.has_value()) << "calibration/coefficients.toml has no [envelope]: rerun calibrate";
+  EXPECT_NEAR(e->wave_height_min, 0.15, 1e-12);
+  EXPECT_NEAR(e->wave_height_max, 0.30, 1e-12);
+  EXPECT_EQ(e->wavelength_min, 6);
+  EXPECT_EQ(e->wavelength_max, 12);
+  ASSERT_EQ(e->headings.size(), 1u);
+  EXPECT_EQ(e->headings[0], Heading::Head);
+}
+
+TEST(EnvelopeCli, ForecastSaysWhetherTheSeaStateWasFitted) {
+  const fs::path d = scratch();
+  const CliRun in = run_wavecat("forecast --wave-height 0.25 --wavelength 8 --no-band --duration 30 --json", d);
+  ASSERT_EQ(in.rc, 0) << in.err;
+  const auto ji = nlohmann::json::parse(in.out);
+  EXPECT_EQ(ji["in_calibration_range"], true);
+  EXPECT_EQ(ji["calibration_range_note"], "fitted on H 0.15-0.3 m, lambda 6-12 m, head seas");
+
+  const CliRun out = run_wavecat("forecast --wave-height 0.25 --wavelength 4 --no-band --duration 30 --json", d);
+  ASSERT_EQ(out.rc, 0) << out.err;
+  const auto jo = nlohmann::json::parse(out.out);
+  EXPECT_EQ(jo["in_calibration_range"], false);
+  EXPECT_EQ(jo["calibration_range_note"], "lambda = 4 m is below the fitted 6-12 m");
+
+  const CliRun text = run_wavecat("forecast --wave-height 0.25 --wavelength 4 --no-band --duration 30", d);
+  ASSERT_EQ(text.rc, 0) << text.err;
+  EXPECT_NE(text.out.find("calibration range                OUTSIDE  lambda = 4 m is below the fitted "
+                          "6-12 m: coefficients extrapolated"), std::string::npos) << text.out;
+
+  // A coefficients file without [envelope] (hand-made, or older): no claim either way.
+  write(d / "c.toml", "[coef]\nform_factor = 0.2\n");
+  const CliRun none = run_wavecat("forecast --coefficients c.toml --wave-height 0.25 --wavelength 8 --duration 30 --json", d);
+  ASSERT_EQ(none.rc, 0) << none.err;
+  const auto jn = nlohmann::json::parse(none.out);
+  EXPECT_TRUE(jn["in_calibration_range"].is_null());
+  EXPECT_TRUE(jn["calibration_range_note"].is_null());
+
+  // A malformed one: one line naming the file, exit 1, no forecast.
+  write(d / "bad.toml", "[coef]\nform_factor = 0.2\n[envelope]\nwave_height_m = 0.2\n");
+  const CliRun bad = run_wavecat("forecast --coefficients bad.toml --wave-height 0.25 --wavelength 8 --duration 30", d);
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_EQ(bad.out, "");
+  EXPECT_EQ(bad.err, "wavecat: error: bad.toml:4:17: [envelope] wave_height_m must be a [min, max] pair of "
+                     "numbers in m with 0 < min <= max\n");
+}
+
+TEST(EnvelopeCli, SweepMarksEachRowByItsSeaState) {
+  const fs::path d = scratch();
+  const CliRun r = run_wavecat("sweep --wave-height 0.1,0.2 --wavelength 8 --duration 30 --threads 1 --out s.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto ls = wavecat_test::lines_of(slurp(d / "s.csv"));
+  ASSERT_EQ(ls.size(), 4u);
+  const auto cols = split_csv_line(ls[1]);
+  const auto col = std::find(cols.begin(), cols.end(), "in_calibration_range") - cols.begin();
+  ASSERT_LT(static_cast<std::size_t>(col), cols.size());
+  EXPECT_EQ(split_csv_line(ls[2])[col], "0");  // H = 0.1 m: below 0.15 m
+  EXPECT_EQ(split_csv_line(ls[3])[col], "1");
+}
+
+// Reference: in deep water a wave of length lambda travels at c = sqrt(g lambda / 2 pi), 2.499 m/s
+// at 4 m. A following 0.2 m wave of 4 m catches the bundled boat within ~30 s and carries it at c
+// (the encounter phase stops advancing). Before, the forecast failed with "duration = 16.006 s:
+// too short", a duration nobody asked for.
+TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.2;
+  cs.wave.wavelength = 4;
+  cs.wave.heading = Heading::Following;
+  try {
+    forecast(cs);
+    FAIL() << "expected WaveLocked";
+  } catch (const WaveLocked& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("it moves with them at 2.499 m/s against their celerity 2.499 m/s (surf-riding)"),
+              std::string::npos) << m;
+  }
+  // A head sea at the same height and length passes the boat: an ordinary forecast.
+  cs.wave.heading = Heading::Head;
+  EXPECT_NO_THROW(forecast(cs));
+}
+
+TEST(WaveLocked, SimulateKeepsTheTimeHistoryThatShowsTheCapture) {
+  const fs::path d = scratch();
+  const CliRun r = run_wavecat("simulate --wave-height 0.2 --wavelength 4 --heading following --out h.csv", d);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("(surf-riding)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(time history written to h.csv)"), std::string::npos) << r.err;
+  const auto ls = wavecat_test::lines_of(slurp(d / "h.csv"));
+  ASSERT_GT(ls.size(), 1000u);  // 80 s at 0.05 s
+  const auto cols = split_csv_line(ls[1]);
+  ASSERT_EQ(cols[2], "u_mps");
+  EXPECT_NEAR(std::stod(split_csv_line(ls.back())[2]), 2.4986, 0.002);
+  EXPECT_FALSE(fs::exists(d / "h.csv.tmp"));
+}

@@ -98,3 +98,28 @@ TEST(Towing, FoilThrustIsPositiveInWavesAndGrowsWithHeight) {
   EXPECT_GT(t15, 1.0);
   EXPECT_GT(t25, t15);
 }
+
+// The drift-force speed factors (Fujii-Takahashi 1 + C_U Fn, STAwave-2's a2(Fn)) are written for
+// a bow meeting the waves. Reference: Faltinsen's short-wave asymptote, whose speed term changes
+// sign with the direction of travel relative to the waves. Held at speed in 6 m waves with the
+// radiated-energy term off: in head seas the drift force grows with speed; in following seas it
+// falls, to zero once both factors reach their floor (a2 at Fn = -0.043, i.e. 0.27 m/s for this
+// 4 m hull). Before, both used |u| and a following-sea boat was pushed forward harder the faster
+// it went.
+TEST(Towing, DriftForceGrowsWithSpeedIntoTheWavesAndFallsWithThem) {
+  auto added = [](wavecat::Heading h, double V) {
+    wavecat::CaseSpec cs = towed_case(0.25, V);
+    wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
+    cs.coef.added_resistance_motion = 0.0;
+    cs.wave.wavelength = 6.0;
+    cs.wave.heading = h;
+    return wavecat::forecast(cs).summary.hull_added_waves_mean;  // N, + aft
+  };
+  const double head0 = added(wavecat::Heading::Head, 0.01), head1 = added(wavecat::Heading::Head, 1.0);
+  EXPECT_GT(head0, 1.0);
+  EXPECT_GT(head1, 3.0 * head0);
+  const double fol0 = added(wavecat::Heading::Following, 0.01);
+  EXPECT_LT(fol0, -1.0);                                    // along the waves: forward
+  EXPECT_NEAR(fol0, -head0, 0.2 * head0);                    // nearly at rest: same size
+  EXPECT_EQ(added(wavecat::Heading::Following, 0.6), 0.0);   // both factors at their floor
+}

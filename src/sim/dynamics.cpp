@@ -141,17 +141,27 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
       // Short-wave reflection (Fujii & Takahashi 1975): 1/2 rho g zeta^2 B B_f alpha_d (1 + alpha_U)
       const double za = 0.5 * m.wave.spec().height * ramp;
       const double alpha_d = m.reflection_draft_factor;
-      const double Fn = std::abs(u) / std::sqrt(g * L);
+      // Speed factors of the drift force, written for a bow meeting the waves. In following
+      // seas the boat moves WITH them and meets them more slowly (Faltinsen's short-wave
+      // asymptote flips the sign of its speed term), so there the Froude number is signed,
+      // -u / sqrt(g L), and the factors fall (floored at 0) as the boat speeds up; with |u|, as
+      // before, the drift force pushed a following-sea boat forward harder the faster it went,
+      // onto surf-riding. Head seas keep |u|, also for the moments a boat drifts back: the
+      // shipped fit was made so, and the signed form there moved it (start-up transients) to a
+      // set with one of the 16 paper cells unsteady; a refit is left for later (README).
+      const bool following = m.wave.direction() > 0.0;
+      const double Fn = (following ? -u : std::abs(u)) / std::sqrt(g * L);
       const double CU = std::max(10.0, 68.0 - 310.0 * m.bluntness);
       Raw += cf.added_resistance_reflection * 0.5 * rho * g * za * za *
-             (2.0 * m.vessel.hull.beam) * m.bluntness * alpha_d * (1.0 + CU * Fn);
+             (2.0 * m.vessel.hull.beam) * m.bluntness * alpha_d * std::max(0.0, 1.0 + CU * Fn);
       if (cf.added_resistance_empirical > 0.0) {
         // Empirical correlation with the speed factor a2(Fn) of STAwave-2 (ITTC Recommended
         // Procedure 7.5-02-07-02.2, 2014): a2 = 0.0072 + 0.1676 Fn below Fn = 0.12, else
         // Fn^1.5 exp(-3.5 Fn); normalised to 1 at Fn = 0.12, so the drift force at rest is 27 %
         // of that under way and a boat starting from rest is not pushed backward by it.
         const double B = m.vessel.hull.beam;
-        const double a2 = Fn < 0.12 ? 0.0072 + 0.1676 * Fn : Fn * std::sqrt(Fn) * std::exp(-3.5 * Fn);
+        const double a2 = Fn < 0.12 ? std::max(0.0, 0.0072 + 0.1676 * Fn)
+                                    : Fn * std::sqrt(Fn) * std::exp(-3.5 * Fn);
         const double a2_ref = 0.0072 + 0.1676 * 0.12;
         const double sigma =
             cf.added_resistance_empirical * (a2 / a2_ref) * m.added_resistance_length_factor;

@@ -64,7 +64,6 @@ std::string g17(double x) {
   return b;
 }
 
-const char* heading_name(Heading h) { return h == Heading::Head ? "head" : "following"; }
 
 
 

@@ -28,7 +28,6 @@ std::string g17(double x) {
   return b;
 }
 
-const char* heading_word(Heading h) { return h == Heading::Head ? "head" : "following"; }
 
 void read_range(const std::string& path, const toml::table& t, const toml::source_region& table_src,
                 const char* key, const char* unit, double& lo, double& hi) {
@@ -87,7 +86,7 @@ std::string envelope_toml(const CalibrationEnvelope& e) {
   s += "wavelength_m = [" + g17(e.wavelength_min) + ", " + g17(e.wavelength_max) + "]\n";
   s += "headings = [";
   for (std::size_t i = 0; i < e.headings.size(); ++i)
-    s += std::string(i ? ", " : "") + "\"" + heading_word(e.headings[i]) + "\"";
+    s += std::string(i ? ", " : "") + "\"" + heading_name(e.headings[i]) + "\"";
   s += "]\n";
   return s;
 }
@@ -105,7 +104,7 @@ std::string outside_envelope(const CalibrationEnvelope& e, double H, double lamb
   check("lambda", lambda, e.wavelength_min, e.wavelength_max);
   bool heading_ok = false;
   for (const Heading h : e.headings) heading_ok = heading_ok || h == heading;
-  if (!heading_ok) add(std::string(heading_word(heading)) + " seas were not in the fit");
+  if (!heading_ok) add(std::string(heading_name(heading)) + " seas were not in the fit");
   return why;
 }
 
@@ -113,7 +112,7 @@ std::string describe_envelope(const CalibrationEnvelope& e) {
   std::string s = "H " + g6(e.wave_height_min) + "-" + g6(e.wave_height_max) + " m, lambda " +
                   g6(e.wavelength_min) + "-" + g6(e.wavelength_max) + " m, ";
   for (std::size_t i = 0; i < e.headings.size(); ++i)
-    s += std::string(i ? " and " : "") + heading_word(e.headings[i]);
+    s += std::string(i ? " and " : "") + heading_name(e.headings[i]);
   return s + " seas";
 }
 

@@ -71,7 +71,6 @@ std::size_t saturating_mul(std::size_t a, std::size_t b) {
   return std::min(a * b, cap);
 }
 
-const char* heading_name(Heading h) { return h == Heading::Head ? "head" : "following"; }
 
 }  // namespace
 

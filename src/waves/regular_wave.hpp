@@ -17,6 +17,8 @@ namespace wavecat {
 
 enum class WaveTheory { Airy, Stokes5 };
 enum class Heading { Head, Following };
+/// "head" / "following": the CLI's --heading words, the sweep CSV's heading column.
+inline const char* heading_name(Heading h) { return h == Heading::Head ? "head" : "following"; }
 
 /// What the user asks for. Wave height is crest-to-trough (H = 2 * amplitude for Airy).
 struct WaveSpec {

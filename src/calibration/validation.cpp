@@ -447,7 +447,7 @@ std::string format_validation(const ValidationReport& r) {
         std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f %14.4f %+6.1f%%  %s%s\n", f.wave_height, f.wavelength, f.window,
                       f.forecast, 100 * f.relative_difference,
                       f.steady ? (std::to_string(static_cast<int>(std::lround(f.time_to_steady))) + " s").c_str() : "not steady",
-                      f.metastable ? "   <- metastable: forecast and window see different states" : "");
+                      f.metastable ? "   <- metastable: the forecast stopped on a plateau or slow creep the window has left" : "");
       else
         std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f   forecast failed: %s\n", f.wave_height, f.wavelength, f.window, f.error.c_str());
       o << b;

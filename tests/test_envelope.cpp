@@ -201,3 +201,18 @@ TEST(WaveLocked, SimulateKeepsTheTimeHistoryThatShowsTheCapture) {
   EXPECT_NEAR(std::stod(split_csv_line(ls.back())[2]), 2.4986, 0.002);
   EXPECT_FALSE(fs::exists(d / "h.csv.tmp"));
 }
+
+TEST(EnvelopeCli, OptimiseSaysWhetherItsSeaStatesWereFitted) {
+  const fs::path d = scratch();
+  const CliRun in = run_wavecat("optimise --vary foil1.x=0.4:0.6 --wave-height 0.25 --wavelength 8 --max-evals 2 --duration 30 --json", d);
+  ASSERT_EQ(in.rc, 0) << in.err;
+  EXPECT_EQ(nlohmann::json::parse(in.out)["in_calibration_range"], true);
+  write(d / "seas.csv", "wave_height_m,wavelength_m,heading,weight\n0.25,8,head,1\n0.25,4,head,1\n0.2,6,following,1\n");
+  const CliRun out = run_wavecat("optimise --vary foil1.x=0.4:0.6 --sea-states seas.csv --max-evals 2 --duration 30 --json", d);
+  ASSERT_EQ(out.rc, 0) << out.err;
+  const auto j = nlohmann::json::parse(out.out);
+  EXPECT_EQ(j["in_calibration_range"], false);
+  EXPECT_EQ(j["calibration_range_note"],
+            "sea state H = 0.25 m, lambda = 4 m, head: lambda = 4 m is below the fitted 6-12 m "
+            "(and 1 more sea state outside)");
+}

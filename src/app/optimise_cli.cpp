@@ -205,6 +205,30 @@ int cmd_optimise(const OptimiseOptions& o) {
     hist->line("# wavecat optimise: " + command_summary(o, spec, vessel_path, coef_path));
     hist->line(history_header(spec));
   }
+  // The sea states optimised for, against the coefficients' calibration envelope: a layout
+  // tuned outside it is tuned to extrapolated coefficients.
+  std::optional<bool> in_range;
+  std::string range_note;
+  if (const auto env = coefficients_envelope(o.coefficients_file)) {
+    std::vector<std::string> outside;
+    if (spec.objective == ObjectiveKind::MeanSpeed) {
+      const std::string why = outside_envelope(*env, spec.base.wave.height, spec.base.wave.wavelength,
+                                               spec.base.wave.heading);
+      if (!why.empty()) outside.push_back(why);
+    } else {
+      for (const auto& st : spec.sea_states) {
+        const std::string why = outside_envelope(*env, st.wave_height, st.wavelength, st.heading);
+        if (!why.empty())
+          outside.push_back("sea state H = " + format_g(st.wave_height, 6) + " m, lambda = " +
+                            format_g(st.wavelength, 6) + " m, " + heading_name(st.heading) + ": " + why);
+      }
+    }
+    in_range = outside.empty();
+    range_note = outside.empty() ? "fitted on " + describe_envelope(*env) : outside.front();
+    if (outside.size() > 1)
+      range_note += " (and " + std::to_string(outside.size() - 1) + " more sea state" +
+                    (outside.size() > 2 ? "s" : "") + " outside)";
+  }
   const bool tty = isatty(fileno(stderr)) != 0;
   std::vector<std::string> notes;
   auto on_eval = [&](const Evaluation& e) {
@@ -292,6 +316,8 @@ int cmd_optimise(const OptimiseOptions& o) {
     j["history"] = o.history.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.history);
     j["reproduce"] = reproduce;
     j["notes"] = notes;
+    j["in_calibration_range"] = in_range ? nlohmann::ordered_json(*in_range) : nlohmann::ordered_json(nullptr);
+    j["calibration_range_note"] = in_range ? nlohmann::ordered_json(range_note) : nlohmann::ordered_json(nullptr);
     j["wall_time_s"] = r.wall_time_s;
     std::cout << j.dump(2) << "\n";
   } else {
@@ -319,6 +345,9 @@ int cmd_optimise(const OptimiseOptions& o) {
                 r.stop_reason.c_str(), r.wall_time_s);
     if (r.found && !o.out_vessel.empty()) std::printf("  best design written to %s\n  reproduce: %s\n", o.out_vessel.c_str(), reproduce.c_str());
     if (!o.history.empty()) std::printf("  history written to %s\n", o.history.c_str());
+    if (in_range)
+      std::printf("  calibration range %s\n", *in_range ? ("inside (" + range_note + ")").c_str()
+                                                       : ("OUTSIDE: " + range_note + ": coefficients extrapolated").c_str());
   }
   std::fflush(stdout);
   if (!r.found) {

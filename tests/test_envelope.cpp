@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,12 @@ TEST(Envelope, OutsideNamesEveryQuantityOutside) {
             "following seas were not in the fit");
   EXPECT_EQ(outside_envelope(e, 0.149, 8, Heading::Head), "H = 0.149 m is below the fitted 0.15-0.3 m");
   EXPECT_EQ(describe_envelope(e), "H 0.15-0.3 m, lambda 6-12 m, head seas");
+  // One fitted wavelength (a single-cell fit): named as one value, not "8-8".
+  CalibrationEnvelope one = e;
+  one.wavelength_min = one.wavelength_max = 8;
+  one.headings = {Heading::Head, Heading::Following};
+  EXPECT_EQ(describe_envelope(one), "H 0.15-0.3 m, lambda 8 m, head and following seas");
+  EXPECT_EQ(outside_envelope(one, 0.2, 10, Heading::Following), "lambda = 10 m is above the fitted 8 m");
 }
 
 TEST(Envelope, TomlRoundTripsAndMalformedTablesNameFileLineAndKey) {
@@ -98,6 +105,8 @@ TEST(Envelope, TomlRoundTripsAndMalformedTablesNameFileLineAndKey) {
             f + ":1:1: [envelope] wavelength_m: missing (a [min, max] pair in m)");
   EXPECT_EQ(error_of("[envelope]\nwave_height_m = [0.15, 0.3]\nwavelength_m = [6, 12]\nheadings = [\"beam\"]\n"),
             f + ":4:13: [envelope] headings: each entry must be \"head\" or \"following\"");
+  EXPECT_EQ(error_of("[envelope]\nwave_height_m = [0.15, 0.3]\nwavelength_m = [6, 12]\nheadings = [\"head\", \"head\"]\n"),
+            f + ":4:21: [envelope] headings: \"head\" is listed twice");
   EXPECT_EQ(error_of("[envelope]\nwave_height = [0.15, 0.3]\n"),
             f + ":2:15: [envelope] unknown key 'wave_height' (wave_height_m, wavelength_m, headings)");
 }
@@ -180,9 +189,20 @@ TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
     FAIL() << "expected WaveLocked";
   } catch (const WaveLocked& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("it moves with them at 2.499 m/s against their celerity 2.499 m/s (surf-riding)"),
-              std::string::npos) << m;
+    EXPECT_NE(m.find("against their celerity 2.499 m/s (surf-riding)"), std::string::npos) << m;
   }
+  // Towed faster than the waves: the encounter phase runs backward, which is named as such.
+  cs.build.switches.tow_speed = 3.0;
+  cs.run.duration = 60.0;
+  try {
+    forecast(cs);
+    FAIL() << "expected WaveLocked";
+  } catch (const WaveLocked& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the boat overtakes the waves"), std::string::npos) << m;
+    EXPECT_NE(m.find("faster than their celerity 2.499 m/s"), std::string::npos) << m;
+  }
+  cs.build.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
   // A head sea at the same height and length passes the boat: an ordinary forecast.
   cs.wave.heading = Heading::Head;
   EXPECT_NO_THROW(forecast(cs));
@@ -215,4 +235,46 @@ TEST(EnvelopeCli, OptimiseSaysWhetherItsSeaStatesWereFitted) {
   EXPECT_EQ(j["calibration_range_note"],
             "sea state H = 0.25 m, lambda = 4 m, head: lambda = 4 m is below the fitted 6-12 m "
             "(and 1 more sea state outside)");
+}
+
+TEST(EnvelopeCli, SweepRowOfACapturedBoatIsInvalidWithTheReasonAndColumnsStayAligned) {
+  const fs::path d = scratch();
+  const CliRun r = run_wavecat("sweep --wave-height 0.2 --wavelength 4,8 --heading following --threads 1 --out s.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto ls = wavecat_test::lines_of(slurp(d / "s.csv"));
+  ASSERT_EQ(ls.size(), 4u);
+  const auto cols = split_csv_line(ls[1]);
+  const auto a = split_csv_line(ls[2]), b = split_csv_line(ls[3]);
+  ASSERT_EQ(a.size(), cols.size());
+  ASSERT_EQ(b.size(), cols.size());
+  EXPECT_EQ(a[cols.size() - 2], "invalid");
+  EXPECT_NE(a.back().find("(surf-riding)"), std::string::npos) << a.back();
+  EXPECT_EQ(b[cols.size() - 2], "ok");  // 8 m following waves pass the boat
+  // Following seas were not fitted: both rows are outside, failed or not.
+  const auto col = std::find(cols.begin(), cols.end(), "in_calibration_range") - cols.begin();
+  EXPECT_EQ(a[col], "0");
+  EXPECT_EQ(b[col], "0");
+}
+
+TEST(EnvelopeCli, SweepColumnIsEmptyWithoutAnEnvelopeAndSimulateJsonCarriesTheRange) {
+  const fs::path d = scratch();
+  write(d / "c.toml", "[coef]\nform_factor = 0.2\n");
+  const CliRun r = run_wavecat("sweep --coefficients c.toml --wave-height 0.2 --wavelength 8 --duration 30 --out s.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto ls = wavecat_test::lines_of(slurp(d / "s.csv"));
+  ASSERT_EQ(ls.size(), 3u);
+  const auto cols = split_csv_line(ls[1]);
+  const auto col = std::find(cols.begin(), cols.end(), "in_calibration_range") - cols.begin();
+  EXPECT_EQ(split_csv_line(ls[2])[col], "");
+  const CliRun s = run_wavecat("simulate --wave-height 0.2 --wavelength 4 --duration 20 --out h.csv --json", d);
+  ASSERT_EQ(s.rc, 0) << s.err;
+  const auto j = nlohmann::json::parse(s.out);
+  EXPECT_EQ(j["in_calibration_range"], false);
+  EXPECT_EQ(j["calibration_range_note"], "lambda = 4 m is below the fitted 6-12 m");
+  // A malformed envelope: simulate refuses before writing anything.
+  write(d / "bad.toml", "[envelope]\nwave_height_m = [1, 2]\nwavelength_m = [6, 12]\nheadings = []\n");
+  const CliRun bad = run_wavecat("simulate --coefficients bad.toml --wave-height 0.2 --wavelength 8 --out b.csv", d);
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_FALSE(fs::exists(d / "b.csv"));
+  EXPECT_FALSE(fs::exists(d / "b.csv.tmp"));
 }

@@ -64,9 +64,6 @@ std::string g17(double x) {
   return b;
 }
 
-
-
-
 nlohmann::ordered_json values_json(const OptimiseSpec& spec, const std::vector<double>& x) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < spec.variables.size() && i < x.size(); ++i) j[spec.variables[i].name] = x[i];

@@ -73,9 +73,13 @@ std::optional<CalibrationEnvelope> load_calibration_envelope(const std::string& 
   if (!ha || ha->empty()) fail(path, hn->source(), "headings must be a non-empty array of \"head\" / \"following\"");
   for (const toml::node& h : *ha) {
     const auto s = h.value_exact<std::string>();
-    if (s && *s == "head") e.headings.push_back(Heading::Head);
-    else if (s && *s == "following") e.headings.push_back(Heading::Following);
+    Heading hd;
+    if (s && *s == "head") hd = Heading::Head;
+    else if (s && *s == "following") hd = Heading::Following;
     else fail(path, h.source(), "headings: each entry must be \"head\" or \"following\"");
+    for (const Heading seen : e.headings)
+      if (seen == hd) fail(path, h.source(), "headings: \"" + *s + "\" is listed twice");
+    e.headings.push_back(hd);
   }
   return e;
 }
@@ -96,7 +100,7 @@ std::string outside_envelope(const CalibrationEnvelope& e, double H, double lamb
   std::string why;
   auto add = [&](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
   auto check = [&](const char* name, double x, double lo, double hi) {
-    const std::string fitted = " the fitted " + g6(lo) + "-" + g6(hi) + " m";
+    const std::string fitted = " the fitted " + (lo == hi ? g6(lo) : g6(lo) + "-" + g6(hi)) + " m";
     if (x < lo * (1.0 - kRel)) add(std::string(name) + " = " + g6(x) + " m is below" + fitted);
     else if (x > hi * (1.0 + kRel)) add(std::string(name) + " = " + g6(x) + " m is above" + fitted);
   };
@@ -109,8 +113,9 @@ std::string outside_envelope(const CalibrationEnvelope& e, double H, double lamb
 }
 
 std::string describe_envelope(const CalibrationEnvelope& e) {
-  std::string s = "H " + g6(e.wave_height_min) + "-" + g6(e.wave_height_max) + " m, lambda " +
-                  g6(e.wavelength_min) + "-" + g6(e.wavelength_max) + " m, ";
+  auto range = [](double lo, double hi) { return lo == hi ? g6(lo) : g6(lo) + "-" + g6(hi); };
+  std::string s = "H " + range(e.wave_height_min, e.wave_height_max) + " m, lambda " +
+                  range(e.wavelength_min, e.wavelength_max) + " m, ";
   for (std::size_t i = 0; i < e.headings.size(); ++i)
     s += std::string(i ? " and " : "") + heading_name(e.headings[i]);
   return s + " seas";

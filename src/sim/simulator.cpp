@@ -117,6 +117,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   Sample prev = sample_of(s, out);
   double psi_prev = phase(s);
   double next_boundary = two_pi * (std::floor(psi_prev / two_pi) + 1.0);
+  // Time and encounter phase of the last period boundary (or of the end of the wave ramp while
+  // none has come): the mean encounter frequency since then tells a boat the waves no longer
+  // pass (WaveLocked below).
+  double t_ref = std::numeric_limits<double>::quiet_NaN(), psi_ref = t_ref;
   std::vector<Window> periods;
   Window cur;
   cur.t0 = s.t;
@@ -250,7 +254,13 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       cur = Window{};
       cur.t0 = periods.back().t1;
       frac0 = f;
+      t_ref = cur.t0;
+      psi_ref = next_boundary;
       next_boundary += two_pi;
+    }
+    if (std::isnan(t_ref) && s.t >= std::max(initial.t, ramp_end)) {
+      t_ref = s.t;
+      psi_ref = psi;
     }
     cur.add(prev, cs, frac0, 1.0);
     track_extrema(cur, s, out);
@@ -303,22 +313,38 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   const int n = static_cast<int>(periods.size());
   // Waves that stopped passing the boat: averaging the last completed periods would report a
   // state long gone (a boat captured by a following wave after its start-up), and with none
-  // completed the error below would blame the duration. Checked after the ramp, over at least
-  // ten wave periods and three times the longest completed period, so a boat slipping slowly
-  // through long encounter periods still gets its average.
-  if (waves) {
-    const double since = s.t - (n > 0 ? periods.back().t1 : std::max(initial.t, ramp_end));
+  // completed the error below would blame the duration. From the encounter phase gained since
+  // the last period boundary (t_ref, psi_ref), the mean encounter frequency w_e and the mean
+  // speed along the waves v = (omega - w_e) / k. Locked: no period for 2x the longest one (and
+  // two wave periods), with |w_e| <= 2 % of omega (v within 2 % of the celerity: surf-riding)
+  // or w_e < -2 % of omega (overtaking: the phase runs backward, which the period bookkeeping
+  // does not follow); or no period for ten wave periods and 3x the longest one at all. A boat slipping slowly through long
+  // encounter periods still gets its average.
+  if (waves && std::isfinite(t_ref) && s.t > t_ref) {
+    const double since = s.t - t_ref;
     double longest = 0.0;
     for (const Window& p : periods) longest = std::max(longest, p.length());
-    if (since > 10.0 * sum.wave_period && since > 3.0 * longest) {
-      const double c = om / k, v = dir * s.qd[0];  // both along the waves' direction of travel
-      char b[400];
-      std::snprintf(b, sizeof b,
-                    "the waves stopped passing the boat: no encounter period completed in the last "
-                    "%.1f s (t = %.1f-%.1f s); it moves with them at %.3f m/s against their "
-                    "celerity %.3f m/s (%s), so there is no encounter period to average over, and "
-                    "the model's wave forces are formulated for waves passing the hull",
-                    since, s.t - since, s.t, v, c, v > 1.005 * c ? "overtaking them" : "surf-riding");
+    const double we = (phase(s) - psi_ref) / since;
+    const double c = om / k, v = (om - we) / k;  // both along the waves' direction of travel
+    const bool towed = std::isfinite(m.switches.tow_speed);
+    const bool stalled = since > 2.0 * longest && since > 2.0 * sum.wave_period;
+    const bool riding = stalled && std::abs(we) <= 0.02 * om, overtaking = stalled && we < -0.02 * om;
+    if (riding || overtaking || (since > 10.0 * sum.wave_period && since > 3.0 * longest)) {
+      char b[480];
+      if (overtaking)
+        std::snprintf(b, sizeof b,
+                      "the boat overtakes the waves: over the last %.1f s it %s at %.3f m/s along them, "
+                      "faster than their celerity %.3f m/s, so its encounter phase runs backward; "
+                      "encounter-period averages are not supported there",
+                      since, towed ? "was towed" : "moved", v, c);
+      else
+        std::snprintf(b, sizeof b,
+                      "the waves stopped passing the boat: no encounter period completed in the last "
+                      "%.1f s of the run; it %s with them at %.3f m/s against their celerity %.3f m/s "
+                      "(%s), so there is no encounter period to average over, and the model's wave "
+                      "forces are formulated for waves passing the hull",
+                      since, towed ? "is towed" : "moves", v, c,
+                      riding ? (towed ? "at the celerity" : "surf-riding") : "nearly locked to them");
       throw WaveLocked(b);
     }
   }

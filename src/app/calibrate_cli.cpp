@@ -149,11 +149,10 @@ int run_validate(const ValidateOptions& o) {
   Coefficients c;
   load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, c);
   vo.fit_start = c;  // built-in defaults, as `calibrate` starts
-  const std::string cf = o.coefficients_file.empty() ? default_coefficients_path() : o.coefficients_file;
-  const bool have_cf = !o.coefficients_file.empty() || std::filesystem::exists(cf);
-  if (have_cf) {
-    load_parameter_file(cf, true, v, c);
-    vo.covariance = load_coefficient_covariance(cf);
+  const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
+  if (cf) {
+    load_parameter_file(*cf, true, v, c);
+    vo.covariance = load_coefficient_covariance(*cf);
   }
   check_vessel_consistency(v);
   vo.eval = cfg.eval;
@@ -205,7 +204,7 @@ int run_validate(const ValidateOptions& o) {
   }
   if (o.json) {
     nlohmann::ordered_json j;
-    j["coefficients"] = have_cf ? cf : std::string("(built-in)");
+    j["coefficients"] = cf ? *cf : std::string("(built-in)");
     j["thresholds"] = vo.thresholds.path;
     j["pass"] = r.pass;
     j["failed"] = r.failed;
@@ -320,9 +319,9 @@ CLI::App* add_validate_command(CLI::App& app, std::function<int()>& run) {
 /// forecast used (explicit --coefficients, else the default file when it exists); nullopt when
 /// that file has no covariance (or there is no file).
 std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::string& coefficients_file) {
-  const std::string cf = coefficients_file.empty() ? default_coefficients_path() : coefficients_file;
-  if (coefficients_file.empty() && !std::filesystem::exists(cf)) return std::nullopt;
-  const auto cov = load_coefficient_covariance(cf);  // malformed tables: an error
+  const std::optional<std::string> cf = coefficients_file_in_use(coefficients_file);
+  if (!cf) return std::nullopt;
+  const auto cov = load_coefficient_covariance(*cf);  // malformed tables: an error
   if (!cov || cov->names.empty()) return std::nullopt;
   try {
     return velocity_uncertainty(cs, *cov).sigma;
@@ -332,9 +331,9 @@ std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::strin
 }
 
 std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file) {
-  const std::string cf = coefficients_file.empty() ? default_coefficients_path() : coefficients_file;
-  if (coefficients_file.empty() && !std::filesystem::exists(cf)) return std::nullopt;
-  return load_calibration_envelope(cf);  // malformed table: an error
+  const std::optional<std::string> cf = coefficients_file_in_use(coefficients_file);
+  if (!cf) return std::nullopt;
+  return load_calibration_envelope(*cf);  // malformed table: an error
 }
 
 }  // namespace wavecat::app

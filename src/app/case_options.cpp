@@ -16,14 +16,21 @@ std::string format_g(double x, int digits) {
   return b;
 }
 
+std::optional<std::string> coefficients_file_in_use(const std::string& option) {
+  if (!option.empty()) return option;
+  const std::string d = default_coefficients_path();
+  if (std::filesystem::exists(d)) return d;
+  return std::nullopt;
+}
+
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,
                                   std::string* vessel_path, std::string* coef_path) {
   const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
   load_parameter_file(vp, false, v, c);
-  std::string cp = coef_file.empty() ? default_coefficients_path() : coef_file;
-  if (!coef_file.empty() || std::filesystem::exists(cp)) load_parameter_file(cp, true, v, c);
-  else cp = "(built-in)";
+  const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
+  if (cf) load_parameter_file(*cf, true, v, c);
+  const std::string cp = cf ? *cf : "(built-in)";
   for (const auto& s : sets) apply_assignment(s, v, c);
   if (vessel_path) *vessel_path = vp;
   if (coef_path) *coef_path = cp;

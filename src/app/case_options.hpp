@@ -13,6 +13,11 @@
 
 namespace wavecat::app {
 
+/// The coefficients file a command reads: `option` (the --coefficients value) when given, else
+/// calibration/coefficients.toml when it exists, else nullopt (built-in coefficients). One rule
+/// for every command, so forecast, its band, its envelope and validate read the same file.
+std::optional<std::string> coefficients_file_in_use(const std::string& option);
+
 /// Loads the vessel file (default: the bundled vessel) and the coefficients file (default:
 /// calibration/coefficients.toml when it exists), then applies the --set assignments. The paths
 /// actually used are returned through the optional out-parameters ("(built-in)" when no

@@ -512,11 +512,19 @@ std::string history_header(const OptimiseSpec& spec) {
 }
 
 std::string history_row(const Evaluation& e) {
-  std::string s = std::to_string(e.index) + ",";
-  s += e.score.status == EvalStatus::Failed ? std::string() : g17(e.score.objective);
-  s += "," + g17(e.best_objective) + ",";
+  // Appended piece by piece: `"," + g17(x)` inserts at the front of a temporary, which GCC 12
+  // reports as a -Wrestrict false positive from char_traits.h.
+  std::string s = std::to_string(e.index);
+  s += ',';
+  if (e.score.status != EvalStatus::Failed) s += g17(e.score.objective);
+  s += ',';
+  s += g17(e.best_objective);
+  s += ',';
   s += e.score.status == EvalStatus::Infeasible ? "0" : "1";
-  for (const double x : e.x) s += "," + g17(x);
+  for (const double x : e.x) {
+    s += ',';
+    s += g17(x);
+  }
   return s;
 }
 

@@ -205,6 +205,24 @@ def optimise_csv(path, names):
 
 # ----------------------------------------------------------------------------------------------
 
+BALANCE_HEADER = ("tow_speed_mps,velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,"
+                  "thrust_foil2_mean_N,hull_resistance_mean_N,net_force_N,steady,status,message")
+
+
+def balance_csv(path):
+    """A towed curve with two stable equilibria and one failed speed, as wavecat balance writes."""
+    lines = ["# wavecat balance: H=0.15 m, lambda=8 m, heading=head", BALANCE_HEADER]
+    for i in range(13):
+        v = 0.1 * i
+        ts = 10 + 30 * math.exp(-((v - 0.6) / 0.2) ** 2)
+        rh = 40 * v * v + 6
+        st, msg = ("failed", '"simulation diverged at t = 3 s"') if i == 5 else ("ok", "")
+        vals = ["%g" % v] + (["%.6g" % x for x in (v, ts, ts * 0.7, ts * 0.3, rh, ts - rh)] + ["1"]
+                             if st == "ok" else [""] * 7)
+        lines.append(",".join(vals + [st, msg]))
+    write(path, "\n".join(lines) + "\n")
+
+
 def main():
     if not os.path.isfile(PLOT):
         print("FAIL  %s not found" % PLOT)
@@ -239,6 +257,13 @@ def main():
         p = os.path.join(d, "opt1.csv")
         optimise_csv(p, ["foil1.stiffness"])
         expect_pngs(p, d, ["convergence", "samples"])
+
+        p = os.path.join(d, "bal.csv")
+        balance_csv(p)
+        expect_pngs(p, d, ["balance"])
+        expect_error(write(os.path.join(d, "bal_empty.csv"),
+                           "# wavecat balance: H=0.2 m\n" + BALANCE_HEADER + "\n"),
+                     "balance CSV without rows")
 
         expect_error(write(os.path.join(d, "other.csv"), "a,b\n1,2\n"), "unrecognised file")
         expect_error(write(os.path.join(d, "empty.csv"), ""), "empty file")

@@ -273,6 +273,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run);  // app/s
 CLI::App* add_calibrate_command(CLI::App& app, std::function<int()>& run);  // app/calibrate_cli.cpp
 CLI::App* add_validate_command(CLI::App& app, std::function<int()>& run);   // app/calibrate_cli.cpp
 CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run);  // app/optimise_cli.cpp
+CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run);  // app/balance_cli.cpp
 
 int run_cli(int argc, char** argv) {
   CLI::App app{"wavecat: self-propulsion forecasts for a wave-driven catamaran"};
@@ -297,6 +298,8 @@ int run_cli(int argc, char** argv) {
   auto* val = add_validate_command(app, run_validate);
   std::function<int()> run_optimise;
   auto* opt = add_optimise_command(app, run_optimise);
+  std::function<int()> run_balance;
+  auto* bal = add_balance_command(app, run_balance);
 
   try {
     app.parse(argc, argv);
@@ -316,6 +319,7 @@ int run_cli(int argc, char** argv) {
     if (*cal) return run_calibrate();
     if (*val) return run_validate();
     if (*opt) return run_optimise();
+    if (*bal) return run_balance();
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << e.what() << "\n";
     return 3;

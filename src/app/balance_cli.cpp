@@ -1,0 +1,240 @@
+// `wavecat balance`: the towed force balance (design/balance.hpp) over a list of speeds, its
+// equilibria, and where the self-propelled forecast from rest lands among them. Registered in
+// cli.cpp's run_cli.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/case_options.hpp"
+#include "calibration/envelope.hpp"
+#include "design/balance.hpp"
+#include "design/sweep.hpp"
+#include "io/files.hpp"
+#include "vessel/parameters.hpp"
+
+namespace wavecat::app {
+
+namespace {
+
+struct BalanceOptions {
+  double wave_height = std::nan(""), wavelength = std::nan("");
+  std::string heading = "head";
+  std::string speeds = "0:1.2:0.05";
+  int threads = 0;
+  std::string out;
+  bool json = false;
+  std::string theory = "airy";
+  double depth = WaveSpec{}.depth;
+  double dt = RunOptions{}.dt;
+  double duration = RunOptions{}.duration;
+  std::string vessel_file, coefficients_file;
+  std::vector<std::string> sets;
+};
+
+constexpr const char* kCsvHeader =
+    "tow_speed_mps,velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,thrust_foil2_mean_N,"
+    "hull_resistance_mean_N,net_force_N,steady,status,message";
+
+std::string g(double x, int digits = 4) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*f", digits, x + 0.0);  // no "-0.00"
+  if (std::string(b).find_first_not_of("-0.") == std::string::npos && b[0] == '-') return b + 1;
+  return b;
+}
+
+int cmd_balance(const BalanceOptions& o) {
+  CaseSpec cs;
+  std::string vessel_path, coef_path;
+  load_vessel_and_coefficients(o.vessel_file, o.coefficients_file, o.sets, cs.vessel, cs.coef,
+                               &vessel_path, &coef_path);
+  check_vessel_consistency(cs.vessel);
+  if (!std::isfinite(o.wave_height) || o.wave_height < 0.0)
+    throw std::invalid_argument("--wave-height = " + format_g(o.wave_height, 6) + ": must be a finite number >= 0 m (0 = still water)");
+  if (!std::isfinite(o.wavelength) || o.wavelength < 0.5 || o.wavelength > 1000.0)
+    throw std::invalid_argument("--wavelength = " + format_g(o.wavelength, 6) + ": must be in [0.5, 1000] m");
+  cs.wave.height = o.wave_height;
+  cs.wave.wavelength = o.wavelength;
+  if (o.heading == "head") cs.wave.heading = Heading::Head;
+  else if (o.heading == "following") cs.wave.heading = Heading::Following;
+  else throw std::invalid_argument("--heading = " + o.heading + ": must be head or following");
+  apply_run_settings(o.depth, o.dt, o.duration, o.theory, cs);
+  if (o.threads < 0 || o.threads > 4096)
+    throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [1, 4096] (0: hardware concurrency)");
+  const std::vector<double> speeds = parse_value_list(o.speeds, "--speeds");
+  if (!o.out.empty()) require_output_directory(o.out, "--out");
+  const auto env = coefficients_envelope(o.coefficients_file);  // a malformed table fails first
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  const std::vector<BalancePoint> pts = towed_balance(cs, speeds, threads);
+  std::vector<double> v, net;
+  for (const auto& p : pts) {
+    v.push_back(p.tow_speed);
+    net.push_back(p.ok ? p.net_force() : std::nan(""));
+  }
+  const std::vector<Equilibrium> eq = equilibria_of(v, net);
+  // Where the run from rest settles (the forecast), for comparison with the equilibria.
+  std::optional<double> vc;
+  std::string vc_error;
+  try {
+    vc = forecast(cs).summary.velocity_mean;
+  } catch (const std::exception& e) {
+    vc_error = e.what();
+  }
+  std::optional<std::size_t> nearest;
+  if (vc)
+    for (std::size_t i = 0; i < eq.size(); ++i)
+      if (!nearest || std::abs(eq[i].velocity - *vc) < std::abs(eq[*nearest].velocity - *vc)) nearest = i;
+  // Whether the free boat settles at a stable towed equilibrium (within 3 % of it, or 0.01 m/s).
+  std::optional<bool> matches;
+  if (vc) {
+    matches = false;
+    for (const auto& e : eq)
+      if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;
+  }
+  std::string range_note;
+  std::optional<bool> inside;
+  if (env) {
+    const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
+    inside = why.empty();
+    range_note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
+  }
+
+  if (!o.out.empty()) {
+    std::string text = "# wavecat balance: H=" + format_g(cs.wave.height, 10) + " m, lambda=" +
+                       format_g(cs.wave.wavelength, 10) + " m, heading=" + heading_name(cs.wave.heading) +
+                       ", theory=" + o.theory + ", dt=" + format_g(cs.run.dt, 6) + " s, vessel " + vessel_path +
+                       ", coefficients " + coef_path + "\n" + kCsvHeader + "\n";
+    for (const auto& p : pts) {
+      const Summary& s = p.result.summary;
+      text += format_value(p.tow_speed);
+      for (const double x : {s.velocity_mean, s.thrust_total_mean, s.thrust_mean[0], s.thrust_mean[1],
+                             s.hull_resistance_mean, p.net_force()}) {
+        text += ',';
+        if (p.ok) text += format_value(x);
+      }
+      text += ',';
+      if (p.ok) text += s.steady ? "1" : "0";
+      text += p.ok ? ",ok," : ",failed,";
+      text += csv_quote(p.message);
+      text += '\n';
+    }
+    write_file_atomically(o.out, text);
+  }
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["wave_height_m"] = cs.wave.height;
+    j["wavelength_m"] = cs.wave.wavelength;
+    j["heading"] = heading_name(cs.wave.heading);
+    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+    for (const auto& p : pts) {
+      const Summary& s = p.result.summary;
+      nlohmann::ordered_json e;
+      e["tow_speed_mps"] = p.tow_speed;
+      if (p.ok) {
+        e["velocity_mean_mps"] = s.velocity_mean;
+        e["thrust_total_mean_N"] = s.thrust_total_mean;
+        e["thrust_foil1_mean_N"] = s.thrust_mean[0];
+        e["thrust_foil2_mean_N"] = s.thrust_mean[1];
+        e["hull_resistance_mean_N"] = s.hull_resistance_mean;
+        e["net_force_N"] = p.net_force();
+        e["steady"] = s.steady;
+      }
+      e["status"] = p.ok ? "ok" : "failed";
+      e["message"] = p.message;
+      arr.push_back(e);
+    }
+    j["points"] = arr;
+    nlohmann::ordered_json ej = nlohmann::ordered_json::array();
+    for (const auto& e : eq)
+      ej.push_back({{"velocity_mps", e.velocity}, {"stable", e.stable}, {"slope_N_s_per_m", e.slope}});
+    j["equilibria"] = ej;
+    j["stable_equilibria"] = static_cast<int>(std::count_if(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; }));
+    j["forecast_velocity_mps"] = vc ? nlohmann::ordered_json(*vc) : nlohmann::ordered_json(nullptr);
+    j["forecast_error"] = vc ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(vc_error);
+    j["forecast_at_stable_equilibrium"] = matches ? nlohmann::ordered_json(*matches) : nlohmann::ordered_json(nullptr);
+    j["in_calibration_range"] = inside ? nlohmann::ordered_json(*inside) : nlohmann::ordered_json(nullptr);
+    j["calibration_range_note"] = inside ? nlohmann::ordered_json(range_note) : nlohmann::ordered_json(nullptr);
+    j["out"] = o.out.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.out);
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+
+  std::printf("wavecat balance: H = %s m, lambda = %s m, %s seas; hull towed at %zu speeds (%s-%s m/s)\n",
+              format_g(cs.wave.height, 6).c_str(), format_g(cs.wave.wavelength, 6).c_str(),
+              heading_name(cs.wave.heading), speeds.size(), format_g(speeds.front(), 6).c_str(),
+              format_g(speeds.back(), 6).c_str());
+  std::printf("  %9s %11s %11s %11s %11s %11s\n", "V (m/s)", "T_S (N)", "R_hull (N)", "net (N)", "T1 (N)", "T2 (N)");
+  for (const auto& p : pts) {
+    const Summary& s = p.result.summary;
+    if (p.ok)
+      std::printf("  %9s %11s %11s %11s %11s %11s%s\n", g(p.tow_speed, 3).c_str(), g(s.thrust_total_mean, 2).c_str(),
+                  g(s.hull_resistance_mean, 2).c_str(), g(p.net_force(), 2).c_str(), g(s.thrust_mean[0], 2).c_str(),
+                  g(s.thrust_mean[1], 2).c_str(), s.steady ? "" : "  (not steady)");
+    else
+      std::printf("  %9s   failed: %s\n", g(p.tow_speed, 3).c_str(), p.message.c_str());
+  }
+  std::printf("  net = T_S - R_hull, + pushes the boat forward\n");
+  if (eq.empty()) {
+    std::printf("  equilibria: none in %s-%s m/s (the net force keeps one sign)\n", format_g(speeds.front(), 6).c_str(),
+                format_g(speeds.back(), 6).c_str());
+  } else {
+    for (const auto& e : eq)
+      std::printf("  equilibrium %s m/s, %s (d net/dV = %s N s/m)\n", g(e.velocity, 3).c_str(),
+                  e.stable ? "stable" : "unstable", g(e.slope, 1).c_str());
+  }
+  if (vc)
+    std::printf("  self-propelled forecast from rest: V_C = %s m/s%s\n", g(*vc, 4).c_str(),
+                nearest ? (", nearest equilibrium " + g(eq[*nearest].velocity, 3) + " m/s").c_str() : "");
+  else
+    std::printf("  self-propelled forecast from rest failed: %s\n", vc_error.c_str());
+  if (matches && !*matches)
+    std::printf("  note: the free boat settles away from every stable towed equilibrium: at its speed its mean\n"
+                "        forces differ from the towed ones (its surge is free; each towed run starts from rest\n"
+                "        at its speed, and the passive foils can settle into another flapping response)\n");
+  if (inside)
+    std::printf("  calibration range %s\n", *inside ? ("inside (" + range_note + ")").c_str()
+                                                  : ("OUTSIDE: " + range_note + ": coefficients extrapolated").c_str());
+  if (!o.out.empty()) std::printf("  written to %s\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
+  auto o = std::make_shared<BalanceOptions>();
+  auto* c = app.add_subcommand(
+      "balance",
+      "towed force balance: mean foil thrust and hull resistance with the hull held at each of a list of speeds, and the steady speeds where they balance");
+  c->footer(
+      "Each speed is a towing-tank run (as forecast --tow-speed). Equilibria are the speeds where\n"
+      "T_S - R_hull changes sign (linear between the listed speeds): stable where it falls with\n"
+      "speed. More than one stable equilibrium: the speed reached depends on the start-up.\n"
+      "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ".");
+  c->add_option("--wave-height", o->wave_height, "regular wave height H (crest to trough), m")->required();
+  c->add_option("--wavelength", o->wavelength, "wavelength lambda, m")->required();
+  c->add_option("--heading", o->heading, "head | following");
+  c->add_option("--speeds", o->speeds, "towed speeds, m/s: V1,V2,... | START:STOP:STEP, increasing, each in [-5, 10]")->capture_default_str();
+  c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
+  c->add_option("--out", o->out, "also write the curve as CSV");
+  c->add_flag("--json", o->json, "print one JSON object instead of the table");
+  c->add_option("--wave-theory", o->theory, "airy | stokes5 (Fenton 1985 fifth order)");
+  c->add_option("--depth", o->depth, "water depth, m")->capture_default_str();
+  c->add_option("--dt", o->dt, "time step, s")->capture_default_str();
+  c->add_option("--duration", o->duration, "longest simulated time per speed, s")->capture_default_str();
+  add_vessel_options(c, o->vessel_file, o->coefficients_file, o->sets);
+  run = [o] { return cmd_balance(*o); };
+  return c;
+}
+
+}  // namespace wavecat::app

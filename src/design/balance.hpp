@@ -1,0 +1,57 @@
+#pragma once
+// The towed force balance of one vessel in one sea state: the hull held at each of a list of
+// surge speeds (towing-tank mode, ModelSwitches::tow_speed), the mean foil thrust T_S and hull
+// resistance R_hull there, and the speeds where their difference changes sign: stable where the
+// net force T_S - R_hull falls through zero as the speed rises (a faster boat is pushed back, a
+// slower one forward), unstable where it rises. The view of the paper's ref. [11] (thrust and
+// resistance curves).
+//
+// A diagnostic, not a second forecast: each towed run starts from rest at its speed with the
+// surge held, while the free boat's speed oscillates within each encounter period and it arrives
+// at its speed through a start-up; where the passive foils have more than one flapping response
+// at a speed, the two can settle on different ones, with different mean forces. Measured with the shipped set:
+// at 0.25 m / 8 m the stable towed equilibrium is 0.829 m/s against the forecast's 0.831 m/s;
+// at 0.20 m / 8 m the only one is 0.705 m/s while the free boat sails at 0.473 m/s, where its
+// stern foil gives 5.6 N of thrust against 10.4 N towed at 0.45-0.5 m/s.
+#include <string>
+#include <vector>
+
+#include "sim/forecast.hpp"
+
+namespace wavecat {
+
+/// Most speeds one balance may evaluate.
+constexpr std::size_t kMaxBalanceSpeeds = 1000;
+
+struct BalancePoint {
+  double tow_speed = 0;   ///< imposed surge speed, m/s (+ forward)
+  bool ok = false;        ///< the towed run finished (else `message` says why)
+  std::string message;
+  ForecastResult result;  ///< meaningful when ok
+  /// T_S - R_hull, N (+ pushes the boat forward): the force the carriage takes, up to the small
+  /// non-hull, non-circulatory mean forces (within 1 % of R_hull at a steady speed, README).
+  double net_force() const {
+    return result.summary.thrust_total_mean - result.summary.hull_resistance_mean;
+  }
+};
+
+struct Equilibrium {
+  double velocity = 0;  ///< m/s, where the net force crosses zero (linear between the points)
+  bool stable = false;  ///< the net force falls through zero with speed
+  double slope = 0;     ///< d(T_S - R_hull)/dV between the two points, N s/m
+};
+
+/// Sign changes of net(v) between consecutive entries (v increasing; non-finite entries break
+/// the curve: no crossing is claimed across them). A zero entry is an equilibrium itself, with
+/// the slope of its neighbours.
+std::vector<Equilibrium> equilibria_of(const std::vector<double>& speeds,
+                                       const std::vector<double>& net);
+
+/// Towed runs of `base` (its vessel, coefficients, sea state, run options) at each speed, on
+/// `threads` workers, each in its own slot: the same result for any thread count. Failed runs
+/// (diverged, invalid) are points with ok = false. Throws std::invalid_argument for an empty or
+/// unsorted list, more than kMaxBalanceSpeeds speeds or one outside [-5, 10] m/s.
+std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<double>& speeds,
+                                        int threads);
+
+}  // namespace wavecat

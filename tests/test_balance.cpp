@@ -1,0 +1,142 @@
+// The towed force balance (design/balance.hpp, `wavecat balance`): equilibria from sign changes,
+// thread-independent results, and its agreement with the self-propelled forecast where the two
+// share a state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "design/balance.hpp"
+#include "design/sweep.hpp"
+#include "support/cli_test_support.hpp"
+#include "vessel/vessel_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace wavecat;
+
+namespace {
+
+CaseSpec shipped_case(double H, double L) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = H;
+  cs.wave.wavelength = L;
+  return cs;
+}
+
+}  // namespace
+
+TEST(Balance, EquilibriaAreSignChangesWithTheirStability) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // + to - between 0.2 and 0.4 (at 0.3 by linear interpolation): stable; - to + at 0.5: unstable.
+  auto e = equilibria_of({0.0, 0.2, 0.4, 0.6}, {10.0, 5.0, -5.0, 5.0});
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_DOUBLE_EQ(e[0].velocity, 0.3);
+  EXPECT_TRUE(e[0].stable);
+  EXPECT_DOUBLE_EQ(e[0].slope, -50.0);
+  EXPECT_DOUBLE_EQ(e[1].velocity, 0.5);
+  EXPECT_FALSE(e[1].stable);
+  // A zero point is one equilibrium (not two), including at the ends of the list.
+  e = equilibria_of({0.0, 0.5, 1.0}, {0.0, -3.0, 0.0});
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].velocity, 0.0);
+  EXPECT_TRUE(e[0].stable);
+  EXPECT_EQ(e[1].velocity, 1.0);
+  EXPECT_FALSE(e[1].stable);
+  // A failed point breaks the curve: no crossing is claimed across it.
+  EXPECT_TRUE(equilibria_of({0.0, 0.5, 1.0}, {4.0, nan, -4.0}).empty());
+  EXPECT_TRUE(equilibria_of({0.0, 0.5}, {4.0, 2.0}).empty());
+}
+
+// Reference: in still water nothing drives the boat. At rest every mean force is zero (an exact
+// equilibrium), and towed ahead the hull resists and the level foils add their section drag.
+TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
+  CaseSpec cs = shipped_case(0.0, 8.0);
+  const auto pts = towed_balance(cs, {0.0, 0.25, 0.5}, 2);
+  ASSERT_EQ(pts.size(), 3u);
+  for (const auto& p : pts) ASSERT_TRUE(p.ok) << p.message;
+  EXPECT_NEAR(pts[0].net_force(), 0.0, 1e-9);
+  EXPECT_LT(pts[1].net_force(), -1.0);
+  EXPECT_LT(pts[2].net_force(), 3.0 * pts[1].net_force());  // ~V^2: four times at twice the speed
+  std::vector<double> v, f;
+  for (const auto& p : pts) { v.push_back(p.tow_speed); f.push_back(p.net_force()); }
+  const auto e = equilibria_of(v, f);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NEAR(e[0].velocity, 0.0, 1e-9);  // the net force at rest is ~1e-17 N, not exactly 0
+  EXPECT_TRUE(e[0].stable);
+}
+
+// Consistency of the force bookkeeping: where the towed runs and the free boat share a state
+// (0.25 m / 8 m, measured), the towed balance point is the self-propelled speed. A sign or
+// bookkeeping error in T_S or R_hull (towed, free, or only one of them) moves it.
+TEST(Balance, TowedEquilibriumIsTheSelfPropelledSpeedAt025m8m) {
+  CaseSpec cs = shipped_case(0.25, 8.0);
+  std::vector<double> speeds;
+  for (int i = 0; i <= 8; ++i) speeds.push_back(0.7 + 0.025 * i);  // 0.7-0.9 m/s
+  const auto pts = towed_balance(cs, speeds, 2);
+  std::vector<double> v, f;
+  for (const auto& p : pts) {
+    ASSERT_TRUE(p.ok) << p.message;
+    v.push_back(p.tow_speed);
+    f.push_back(p.net_force());
+  }
+  const auto e = equilibria_of(v, f);
+  ASSERT_FALSE(e.empty());
+  const double vc = forecast(cs).summary.velocity_mean;
+  bool found = false;
+  for (const auto& q : e)
+    if (q.stable && std::abs(q.velocity - vc) < 0.01 * vc) found = true;
+  EXPECT_TRUE(found) << "forecast " << vc << " m/s, first equilibrium " << e[0].velocity;
+  // The same points on one thread: bit-identical.
+  const auto one = towed_balance(cs, speeds, 1);
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(one[i].net_force(), pts[i].net_force());
+}
+
+TEST(Balance, BadSpeedListsAreOneLineErrors) {
+  const CaseSpec cs = shipped_case(0.25, 8.0);
+  auto msg = [&](const std::vector<double>& s) {
+    try {
+      towed_balance(cs, s, 1);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(msg({}), "--speeds: at least one speed is needed");
+  EXPECT_EQ(msg({0.5, 0.4}), "--speeds: must increase (0.5 then 0.4 m/s)");
+  EXPECT_EQ(msg({0.0, 11.0}), "--speeds: 11 m/s: each must be in [-5, 10] m/s");
+}
+
+TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
+  const fs::path d = wavecat_test::scratch("wavecat_balance");
+  const auto r = wavecat_test::run_wavecat(
+      "balance --wave-height 0.25 --wavelength 8 --speeds 0.75:0.9:0.05 --out b.csv --json", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["points"].size(), 4u);
+  EXPECT_EQ(j["points"][0]["tow_speed_mps"], 0.75);
+  EXPECT_EQ(j["points"][0]["status"], "ok");
+  ASSERT_GE(j["equilibria"].size(), 1u);
+  EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
+  EXPECT_TRUE(j["forecast_at_stable_equilibrium"].get<bool>());
+  EXPECT_EQ(j["in_calibration_range"], true);
+  const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
+  ASSERT_EQ(ls.size(), 6u);
+  EXPECT_EQ(ls[0].rfind("# wavecat balance: H=0.25 m, lambda=8 m, heading=head", 0), 0u) << ls[0];
+  EXPECT_EQ(ls[1], "tow_speed_mps,velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,"
+                   "thrust_foil2_mean_N,hull_resistance_mean_N,net_force_N,steady,status,message");
+  const auto row = split_csv_line(ls[2]);
+  ASSERT_EQ(row.size(), 10u);
+  EXPECT_EQ(row[0], "0.75");
+  EXPECT_EQ(std::stod(row[6]), j["points"][0]["net_force_N"].get<double>());
+  EXPECT_EQ(row[8], "ok");
+
+  const auto bad = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0:1:-0.1", d);
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_EQ(bad.err.rfind("wavecat: error: --speeds", 0), 0u) << bad.err;
+}

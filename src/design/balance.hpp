@@ -7,9 +7,10 @@
 // resistance curves).
 //
 // A diagnostic, not a second forecast: each towed run starts from rest at its speed with the
-// surge held, while the free boat's speed oscillates within each encounter period and it arrives
-// at its speed through a start-up; where the passive foils have more than one flapping response
-// at a speed, the two can settle on different ones, with different mean forces. Measured with the shipped set:
+// surge held, while the free boat's speed swings within each encounter period (0.35-0.62 m/s at
+// 0.20 m / 8 m, driven by the ~200 N Froude-Krylov surge force) and the foils' thrust is not
+// linear in the inflow; where the passive foils have more than one flapping response at a speed,
+// the two can also settle on different ones. Either way their mean forces differ. Measured with the shipped set:
 // at 0.25 m / 8 m the stable towed equilibrium is 0.829 m/s against the forecast's 0.831 m/s;
 // at 0.20 m / 8 m the only one is 0.705 m/s while the free boat sails at 0.473 m/s, where its
 // stern foil gives 5.6 N of thrust against 10.4 N towed at 0.45-0.5 m/s.

@@ -51,6 +51,29 @@ TEST(Balance, EquilibriaAreSignChangesWithTheirStability) {
   // A failed point breaks the curve: no crossing is claimed across it.
   EXPECT_TRUE(equilibria_of({0.0, 0.5, 1.0}, {4.0, nan, -4.0}).empty());
   EXPECT_TRUE(equilibria_of({0.0, 0.5}, {4.0, 2.0}).empty());
+  // A touch (+ 0 +, - 0 -) is no crossing.
+  EXPECT_TRUE(equilibria_of({0.0, 0.5, 1.0}, {1.0, 0.0, 1.0}).empty());
+  EXPECT_TRUE(equilibria_of({0.0, 0.5, 1.0}, {-1.0, 0.0, -1.0}).empty());
+  // A zero beside a gap is classified by its one side.
+  e = equilibria_of({0.0, 0.5, 1.0}, {1.0, 0.0, nan});
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].velocity, 0.5);
+  EXPECT_TRUE(e[0].stable);
+  // A run of zeros is one equilibrium, at its middle.
+  e = equilibria_of({0.0, 0.2, 0.4, 0.6}, {2.0, 0.0, 0.0, -2.0});
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_DOUBLE_EQ(e[0].velocity, 0.3);
+  EXPECT_TRUE(e[0].stable);
+  EXPECT_DOUBLE_EQ(e[0].slope, -4.0 / 0.6);
+  // Round-off counts as zero (the still-water net force at rest), whatever its sign.
+  for (const double r : {1e-17, -1e-17}) {
+    e = equilibria_of({0.0, 0.25, 0.5}, {r, -3.0, -11.0});
+    ASSERT_EQ(e.size(), 1u) << r;
+    EXPECT_EQ(e[0].velocity, 0.0);
+    EXPECT_TRUE(e[0].stable);
+  }
+  // A failed point's net force is NaN, never an exact zero.
+  EXPECT_TRUE(std::isnan(BalancePoint{}.net_force()));
 }
 
 // Reference: in still water nothing drives the boat. At rest every mean force is zero (an exact
@@ -126,8 +149,12 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_TRUE(j["forecast_at_stable_equilibrium"].get<bool>());
   EXPECT_EQ(j["in_calibration_range"], true);
   const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
-  ASSERT_EQ(ls.size(), 6u);
-  EXPECT_EQ(ls[0].rfind("# wavecat balance: H=0.25 m, lambda=8 m, heading=head", 0), 0u) << ls[0];
+  // Comment, header, 4 rows, then one '# equilibrium' line per equilibrium.
+  ASSERT_EQ(ls.size(), 6u + j["equilibria"].size());
+  EXPECT_EQ(ls[6].rfind("# equilibrium 0.8", 0), 0u) << ls[6];
+  EXPECT_NE(ls[6].find(" m/s stable slope -"), std::string::npos) << ls[6];
+  EXPECT_EQ(ls[0].rfind("# wavecat balance: H=0.25 m, lambda=8 m, heading=head, theory=airy, depth=10 m, "
+                        "dt=0.05 s, duration=240 s", 0), 0u) << ls[0];
   EXPECT_EQ(ls[1], "tow_speed_mps,velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,"
                    "thrust_foil2_mean_N,hull_resistance_mean_N,net_force_N,steady,status,message");
   const auto row = split_csv_line(ls[2]);
@@ -139,4 +166,15 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   const auto bad = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0:1:-0.1", d);
   EXPECT_EQ(bad.rc, 1);
   EXPECT_EQ(bad.err.rfind("wavecat: error: --speeds", 0), 0u) << bad.err;
+  // A wave above the breaking limit is bad input before any run, and no file is written.
+  const auto steep = wavecat_test::run_wavecat(
+      "balance --wave-height 2 --wavelength 8 --speeds 0,0.5 --out steep.csv", d);
+  EXPECT_EQ(steep.rc, 1);
+  EXPECT_NE(steep.err.find("wave.height = 2: must be"), std::string::npos) << steep.err;
+  EXPECT_FALSE(fs::exists(d / "steep.csv"));
+  // --out naming a directory fails before the runs.
+  fs::create_directories(d / "adir");
+  const auto dir = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --out adir", d);
+  EXPECT_EQ(dir.rc, 1);
+  EXPECT_EQ(dir.err, "wavecat: error: --out adir: is a directory; give a file name\n");
 }

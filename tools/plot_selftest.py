@@ -220,6 +220,8 @@ def balance_csv(path):
         vals = ["%g" % v] + (["%.6g" % x for x in (v, ts, ts * 0.7, ts * 0.3, rh, ts - rh)] + ["1"]
                              if st == "ok" else [""] * 7)
         lines.append(",".join(vals + [st, msg]))
+    lines += ["# equilibrium 0.28 m/s stable slope -60 N s/m",
+              "# equilibrium 0.95 m/s stable slope -80 N s/m"]
     write(path, "\n".join(lines) + "\n")
 
 

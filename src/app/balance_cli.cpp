@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <functional>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "design/balance.hpp"
 #include "design/sweep.hpp"
 #include "io/files.hpp"
+#include "sim/model.hpp"
 #include "vessel/parameters.hpp"
 
 namespace wavecat::app {
@@ -58,21 +60,21 @@ int cmd_balance(const BalanceOptions& o) {
   load_vessel_and_coefficients(o.vessel_file, o.coefficients_file, o.sets, cs.vessel, cs.coef,
                                &vessel_path, &coef_path);
   check_vessel_consistency(cs.vessel);
-  if (!std::isfinite(o.wave_height) || o.wave_height < 0.0)
-    throw std::invalid_argument("--wave-height = " + format_g(o.wave_height, 6) + ": must be a finite number >= 0 m (0 = still water)");
-  if (!std::isfinite(o.wavelength) || o.wavelength < 0.5 || o.wavelength > 1000.0)
-    throw std::invalid_argument("--wavelength = " + format_g(o.wavelength, 6) + ": must be in [0.5, 1000] m");
-  cs.wave.height = o.wave_height;
-  cs.wave.wavelength = o.wavelength;
-  if (o.heading == "head") cs.wave.heading = Heading::Head;
-  else if (o.heading == "following") cs.wave.heading = Heading::Following;
-  else throw std::invalid_argument("--heading = " + o.heading + ": must be head or following");
+  set_regular_wave(o.wave_height, o.wavelength, o.heading, cs);
   apply_run_settings(o.depth, o.dt, o.duration, o.theory, cs);
   if (o.threads < 0 || o.threads > 4096)
-    throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [1, 4096] (0: hardware concurrency)");
+    throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   const std::vector<double> speeds = parse_value_list(o.speeds, "--speeds");
-  if (!o.out.empty()) require_output_directory(o.out, "--out");
+  if (!o.out.empty()) {
+    require_output_directory(o.out, "--out");
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.out, ec))
+      throw std::invalid_argument("--out " + o.out + ": is a directory; give a file name");
+  }
   const auto env = coefficients_envelope(o.coefficients_file);  // a malformed table fails first
+  // The sea state and vessel once, before the runs: a wave above the breaking limit is bad input
+  // (exit 1), not a curve of failed points.
+  (void)build_model(cs.vessel, cs.coef, cs.wave, cs.build);
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   const std::vector<BalancePoint> pts = towed_balance(cs, speeds, threads);
@@ -81,7 +83,19 @@ int cmd_balance(const BalanceOptions& o) {
     v.push_back(p.tow_speed);
     net.push_back(p.ok ? p.net_force() : std::nan(""));
   }
-  const std::vector<Equilibrium> eq = equilibria_of(v, net);
+  std::size_t n_failed = 0;
+  for (const auto& p : pts) n_failed += !p.ok;
+  if (n_failed == pts.size())
+    throw std::runtime_error("balance: no towed run finished (at " + format_g(pts.front().tow_speed, 6) +
+                             " m/s: " + pts.front().message + ")");
+  std::vector<Equilibrium> eq = equilibria_of(v, net);
+  // Flag equilibria next to a towed run that did not meet its steady criterion.
+  for (auto& e : eq)
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (pts[i].ok && !pts[i].result.summary.steady &&
+          ((i + 1 < pts.size() && pts[i].tow_speed <= e.velocity && e.velocity <= pts[i + 1].tow_speed) ||
+           (i > 0 && pts[i - 1].tow_speed <= e.velocity && e.velocity <= pts[i].tow_speed)))
+        e.from_unsteady = true;
   // Where the run from rest settles (the forecast), for comparison with the equilibria.
   std::optional<double> vc;
   std::string vc_error;
@@ -96,7 +110,8 @@ int cmd_balance(const BalanceOptions& o) {
       if (!nearest || std::abs(eq[i].velocity - *vc) < std::abs(eq[*nearest].velocity - *vc)) nearest = i;
   // Whether the free boat settles at a stable towed equilibrium (within 3 % of it, or 0.01 m/s).
   std::optional<bool> matches;
-  if (vc) {
+  const bool any_stable = std::any_of(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; });
+  if (vc && any_stable) {
     matches = false;
     for (const auto& e : eq)
       if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;
@@ -109,11 +124,15 @@ int cmd_balance(const BalanceOptions& o) {
     range_note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
   }
 
+  // Everything that decides the curve, for the CSV's first line.
+  std::string settings = "H=" + format_g(cs.wave.height, 10) + " m, lambda=" + format_g(cs.wave.wavelength, 10) +
+                         " m, heading=" + heading_name(cs.wave.heading) + ", theory=" + o.theory +
+                         ", depth=" + format_g(cs.wave.depth, 10) + " m, dt=" + format_g(cs.run.dt, 6) +
+                         " s, duration=" + format_g(cs.run.duration, 6) + " s, vessel " + vessel_path +
+                         ", coefficients " + coef_path;
+  for (const auto& a : o.sets) settings += ", --set " + a;
   if (!o.out.empty()) {
-    std::string text = "# wavecat balance: H=" + format_g(cs.wave.height, 10) + " m, lambda=" +
-                       format_g(cs.wave.wavelength, 10) + " m, heading=" + heading_name(cs.wave.heading) +
-                       ", theory=" + o.theory + ", dt=" + format_g(cs.run.dt, 6) + " s, vessel " + vessel_path +
-                       ", coefficients " + coef_path + "\n" + kCsvHeader + "\n";
+    std::string text = "# wavecat balance: " + settings + "\n" + kCsvHeader + "\n";
     for (const auto& p : pts) {
       const Summary& s = p.result.summary;
       text += format_value(p.tow_speed);
@@ -128,6 +147,11 @@ int cmd_balance(const BalanceOptions& o) {
       text += csv_quote(p.message);
       text += '\n';
     }
+    // The equilibria as trailing comment lines, so tools/plot marks the ones found here rather
+    // than recomputing them with rules of its own.
+    for (const auto& e : eq)
+      text += "# equilibrium " + format_value(e.velocity) + " m/s " + (e.stable ? "stable" : "unstable") +
+              " slope " + format_value(e.slope) + " N s/m" + (e.from_unsteady ? " beside-unsteady" : "") + "\n";
     write_file_atomically(o.out, text);
   }
 
@@ -136,6 +160,7 @@ int cmd_balance(const BalanceOptions& o) {
     j["wave_height_m"] = cs.wave.height;
     j["wavelength_m"] = cs.wave.wavelength;
     j["heading"] = heading_name(cs.wave.heading);
+    j["settings"] = settings;
     nlohmann::ordered_json arr = nlohmann::ordered_json::array();
     for (const auto& p : pts) {
       const Summary& s = p.result.summary;
@@ -157,7 +182,8 @@ int cmd_balance(const BalanceOptions& o) {
     j["points"] = arr;
     nlohmann::ordered_json ej = nlohmann::ordered_json::array();
     for (const auto& e : eq)
-      ej.push_back({{"velocity_mps", e.velocity}, {"stable", e.stable}, {"slope_N_s_per_m", e.slope}});
+      ej.push_back({{"velocity_mps", e.velocity}, {"stable", e.stable}, {"slope_N_s_per_m", e.slope},
+                    {"from_unsteady_points", e.from_unsteady}});
     j["equilibria"] = ej;
     j["stable_equilibria"] = static_cast<int>(std::count_if(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; }));
     j["forecast_velocity_mps"] = vc ? nlohmann::ordered_json(*vc) : nlohmann::ordered_json(nullptr);
@@ -170,7 +196,7 @@ int cmd_balance(const BalanceOptions& o) {
     return 0;
   }
 
-  std::printf("wavecat balance: H = %s m, lambda = %s m, %s seas; hull towed at %zu speeds (%s-%s m/s)\n",
+  std::printf("wavecat balance: H = %s m, lambda = %s m, %s seas; hull towed at %zu speeds (%s to %s m/s)\n",
               format_g(cs.wave.height, 6).c_str(), format_g(cs.wave.wavelength, 6).c_str(),
               heading_name(cs.wave.heading), speeds.size(), format_g(speeds.front(), 6).c_str(),
               format_g(speeds.back(), 6).c_str());
@@ -186,12 +212,14 @@ int cmd_balance(const BalanceOptions& o) {
   }
   std::printf("  net = T_S - R_hull, + pushes the boat forward\n");
   if (eq.empty()) {
-    std::printf("  equilibria: none in %s-%s m/s (the net force keeps one sign)\n", format_g(speeds.front(), 6).c_str(),
-                format_g(speeds.back(), 6).c_str());
+    std::printf("  equilibria: none in %s to %s m/s (the net force keeps one sign%s)\n", format_g(speeds.front(), 6).c_str(),
+                format_g(speeds.back(), 6).c_str(),
+                n_failed ? (" between the " + std::to_string(n_failed) + " failed speeds").c_str() : "");
   } else {
     for (const auto& e : eq)
-      std::printf("  equilibrium %s m/s, %s (d net/dV = %s N s/m)\n", g(e.velocity, 3).c_str(),
-                  e.stable ? "stable" : "unstable", g(e.slope, 1).c_str());
+      std::printf("  equilibrium %s m/s, %s (d net/dV = %s N s/m)%s\n", g(e.velocity, 3).c_str(),
+                  e.stable ? "stable" : "unstable", g(e.slope, 1).c_str(),
+                  e.from_unsteady ? "  (beside a towed run that was not steady)" : "");
   }
   if (vc)
     std::printf("  self-propelled forecast from rest: V_C = %s m/s%s\n", g(*vc, 4).c_str(),
@@ -215,12 +243,14 @@ CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<BalanceOptions>();
   auto* c = app.add_subcommand(
       "balance",
-      "towed force balance: mean foil thrust and hull resistance with the hull held at each of a list of speeds, and the steady speeds where they balance");
+      "towed force balance: mean foil thrust and hull resistance with the hull held at each of a list of speeds, and the speeds where they balance");
   c->footer(
       "Each speed is a towing-tank run (as forecast --tow-speed). Equilibria are the speeds where\n"
       "T_S - R_hull changes sign (linear between the listed speeds): stable where it falls with\n"
-      "speed. More than one stable equilibrium: the speed reached depends on the start-up.\n"
-      "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ".");
+      "speed. More than one stable equilibrium: the speed reached depends on the start-up. The\n"
+      "free boat can also settle away from them (its speed swings within each period; README).\n"
+      "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ",\n"
+      "then one '# equilibrium V m/s stable|unstable slope S N s/m' line per equilibrium.");
   c->add_option("--wave-height", o->wave_height, "regular wave height H (crest to trough), m")->required();
   c->add_option("--wavelength", o->wavelength, "wavelength lambda, m")->required();
   c->add_option("--heading", o->heading, "head | following");

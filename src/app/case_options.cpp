@@ -43,6 +43,18 @@ void add_vessel_options(CLI::App* c, std::string& vessel_file, std::string& coef
   c->add_option("--set", sets, "override a parameter, NAME=VALUE in the unit `wavecat params` lists (repeatable)");
 }
 
+void set_regular_wave(double H, double L, const std::string& heading, CaseSpec& cs) {
+  if (!std::isfinite(H) || H < 0.0)
+    throw std::invalid_argument("--wave-height = " + format_g(H, 6) + ": must be a finite number >= 0 m (0 = still water)");
+  if (!std::isfinite(L) || L < 0.5 || L > 1000.0)
+    throw std::invalid_argument("--wavelength = " + format_g(L, 6) + ": must be in [0.5, 1000] m");
+  cs.wave.height = H;
+  cs.wave.wavelength = L;
+  if (heading == "head") cs.wave.heading = Heading::Head;
+  else if (heading == "following") cs.wave.heading = Heading::Following;
+  else throw std::invalid_argument("--heading = " + heading + ": must be head or following");
+}
+
 void apply_run_settings(double depth, double dt, double duration, const std::string& theory,
                         CaseSpec& cs) {
   auto bad = [](const std::string& m) { throw std::invalid_argument(m); };

@@ -31,6 +31,11 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
 void add_vessel_options(CLI::App* c, std::string& vessel_file, std::string& coefficients_file,
                         std::vector<std::string>& sets);
 
+/// Checks and sets the regular wave of a case: --wave-height (finite, >= 0 m), --wavelength
+/// ([0.5, 1000] m), --heading (head | following); one-line std::invalid_argument otherwise. The
+/// breaking limit depends on the depth and is checked when the model is built.
+void set_regular_wave(double wave_height, double wavelength, const std::string& heading, CaseSpec& cs);
+
 /// Checks and applies the run settings common to all commands; one-line std::invalid_argument
 /// naming the option and its range otherwise.
 void apply_run_settings(double depth, double dt, double duration, const std::string& theory,

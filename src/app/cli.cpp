@@ -73,15 +73,7 @@ CaseSpec make_case(const CaseOptions& o, double default_duration) {
   CaseSpec cs;
   load_vessel(o, cs.vessel, cs.coef);
   auto bad = [](const std::string& m) { throw std::invalid_argument(m); };
-  if (!std::isfinite(o.wave_height) || o.wave_height < 0.0)
-    bad("--wave-height = " + num(o.wave_height) + ": must be a finite number >= 0 m (0 = still water)");
-  if (!std::isfinite(o.wavelength) || o.wavelength < 0.5 || o.wavelength > 1000.0)
-    bad("--wavelength = " + num(o.wavelength) + ": must be in [0.5, 1000] m");
-  cs.wave.height = o.wave_height;
-  cs.wave.wavelength = o.wavelength;
-  if (o.heading == "head") cs.wave.heading = Heading::Head;
-  else if (o.heading == "following") cs.wave.heading = Heading::Following;
-  else bad("--heading = " + o.heading + ": must be head or following");
+  set_regular_wave(o.wave_height, o.wavelength, o.heading, cs);
   apply_run_settings(o.depth, o.dt, o.duration.value_or(default_duration), o.theory, cs);
   if (o.tow_option && o.tow_option->count() > 0) {
     if (!std::isfinite(o.tow_speed) || o.tow_speed < -5.0 || o.tow_speed > 10.0)

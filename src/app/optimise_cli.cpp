@@ -166,7 +166,7 @@ OptimiseSpec make_spec(const OptimiseOptions& o, std::string& vessel_path, std::
   spec.xtol = o.xtol;
   spec.seed = o.seed;
   if (o.threads < 0 || o.threads > 4096)
-    bad("--threads = " + std::to_string(o.threads) + ": must be in [1, 4096] (0: hardware concurrency)");
+    bad("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   spec.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   load_vessel_and_coefficients(o.vessel_file, o.coefficients_file, o.sets, spec.base.vessel, spec.base.coef,
                                &vessel_path, &coef_path);

@@ -155,7 +155,7 @@ int cmd_sweep(const SweepOptions& o) {
     spec.headings = parse_headings(o.heading);
   }
   validate_sweep_spec(spec);
-  if (o.threads < 0 || o.threads > 4096) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [1, 4096] (0: hardware concurrency)");
+  if (o.threads < 0 || o.threads > 4096) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   if (o.out.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   std::string vessel_path, coef_path;
   spec.base = make_base_case(o, vessel_path, coef_path);

@@ -1,5 +1,6 @@
 #include "design/balance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -17,19 +18,45 @@ std::string gs(double x) {
 }  // namespace
 
 std::vector<Equilibrium> equilibria_of(const std::vector<double>& v, const std::vector<double>& f) {
-  std::vector<Equilibrium> out;
   const std::size_t n = std::min(v.size(), f.size());
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double f0 = f[i], f1 = f[i + 1];
-    if (!std::isfinite(f0) || !std::isfinite(f1) || !(v[i + 1] > v[i])) continue;
-    const double slope = (f1 - f0) / (v[i + 1] - v[i]);
-    if (f0 == 0.0) {
-      // Counted once, from the interval that starts at it (or the last one when it ends the list).
-      out.push_back({v[i], slope < 0.0, slope});
-    } else if ((f0 > 0.0 && f1 < 0.0) || (f0 < 0.0 && f1 > 0.0)) {
-      out.push_back({v[i] + f0 / (f0 - f1) * (v[i + 1] - v[i]), f1 < f0, slope});
+  double fmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(f[i])) fmax = std::max(fmax, std::abs(f[i]));
+  // Round-off zero: the still-water net force at rest is ~1e-17 N against ~10 N elsewhere.
+  const double tol = 1e-9 * fmax;
+  auto sign = [&](double x) { return std::abs(x) <= tol ? 0 : (x > 0.0 ? 1 : -1); };
+  std::vector<Equilibrium> out;
+  std::size_t i = 0;
+  while (i < n) {
+    if (!std::isfinite(f[i])) { ++i; continue; }
+    // A segment of finite values [i, e), processed on its own: no crossing across a gap.
+    std::size_t e = i;
+    while (e < n && std::isfinite(f[e])) ++e;
+    for (std::size_t k = i; k < e;) {
+      if (sign(f[k]) != 0) {
+        // Nonzero: a crossing to the next nonzero neighbour without zeros between.
+        if (k + 1 < e && sign(f[k + 1]) != 0 && sign(f[k + 1]) != sign(f[k]) && v[k + 1] > v[k]) {
+          const double slope = (f[k + 1] - f[k]) / (v[k + 1] - v[k]);
+          out.push_back({v[k] + f[k] / (f[k] - f[k + 1]) * (v[k + 1] - v[k]), f[k + 1] < f[k], slope,
+                         false});
+        }
+        ++k;
+        continue;
+      }
+      // A run of zeros [k, z): one equilibrium at its middle, classified by the signs beside it.
+      std::size_t z = k;
+      while (z < e && sign(f[z]) == 0) ++z;
+      const bool left = k > i, right = z < e;
+      const int sl = left ? sign(f[k - 1]) : 0, sr = right ? sign(f[z]) : 0;
+      if ((left || right) && !(left && right && sl == sr)) {  // a touch (+ 0 +) is no crossing
+        const bool stable = left ? sl > 0 : sr < 0;
+        const std::size_t a = left ? k - 1 : k, b = right ? z : z - 1;
+        const double slope = v[b] > v[a] ? (f[b] - f[a]) / (v[b] - v[a]) : 0.0;
+        out.push_back({0.5 * (v[k] + v[z - 1]), stable, slope, false});
+      }
+      k = z;
     }
-    if (i + 2 == n && f1 == 0.0) out.push_back({v[i + 1], slope < 0.0, slope});
+    i = e;
   }
   return out;
 }
@@ -56,7 +83,7 @@ std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<
     p.tow_speed = speeds[i];
     try {
       p.result = forecast(cs);
-      p.ok = std::isfinite(p.net_force());
+      p.ok = std::isfinite(p.result.summary.thrust_total_mean - p.result.summary.hull_resistance_mean);
       if (!p.ok) p.message = "non-finite thrust or resistance";
     } catch (const std::exception& e) {
       p.message = e.what();

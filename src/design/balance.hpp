@@ -14,6 +14,7 @@
 // at 0.25 m / 8 m the stable towed equilibrium is 0.829 m/s against the forecast's 0.831 m/s;
 // at 0.20 m / 8 m the only one is 0.705 m/s while the free boat sails at 0.473 m/s, where its
 // stern foil gives 5.6 N of thrust against 10.4 N towed at 0.45-0.5 m/s.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,20 +32,25 @@ struct BalancePoint {
   ForecastResult result;  ///< meaningful when ok
   /// T_S - R_hull, N (+ pushes the boat forward): the force the carriage takes, up to the small
   /// non-hull, non-circulatory mean forces (within 1 % of R_hull at a steady speed, README).
+  /// NaN when the run failed, so a caller that forgets `ok` cannot take it for an equilibrium.
   double net_force() const {
-    return result.summary.thrust_total_mean - result.summary.hull_resistance_mean;
+    return ok ? result.summary.thrust_total_mean - result.summary.hull_resistance_mean
+              : std::numeric_limits<double>::quiet_NaN();
   }
 };
 
 struct Equilibrium {
   double velocity = 0;  ///< m/s, where the net force crosses zero (linear between the points)
   bool stable = false;  ///< the net force falls through zero with speed
-  double slope = 0;     ///< d(T_S - R_hull)/dV between the two points, N s/m
+  double slope = 0;     ///< d(T_S - R_hull)/dV between the points beside it, N s/m
+  /// A point beside it did not meet the towed run's steady criterion (its mean is less sure).
+  bool from_unsteady = false;
 };
 
-/// Sign changes of net(v) between consecutive entries (v increasing; non-finite entries break
-/// the curve: no crossing is claimed across them). A zero entry is an equilibrium itself, with
-/// the slope of its neighbours.
+/// Sign changes of net(v) (v increasing). Values within 1e-9 of the largest |net| count as zero;
+/// a run of zeros is one equilibrium at its middle, classified by the signs beside it (a touch,
+/// + 0 +, is none; at an end of the curve, by its one side). Non-finite entries break the curve:
+/// no crossing is claimed across them. from_unsteady is left false (the caller knows).
 std::vector<Equilibrium> equilibria_of(const std::vector<double>& speeds,
                                        const std::vector<double>& net);
 

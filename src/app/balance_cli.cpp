@@ -79,9 +79,11 @@ int cmd_balance(const BalanceOptions& o) {
 
   const std::vector<BalancePoint> pts = towed_balance(cs, speeds, threads);
   std::vector<double> v, net;
+  // On the measured mean speed of each towed run: the carriage (a stiff damper) lags the set speed
+  // by R/K, a few mm/s at 1 m/s and 0.04 m/s at 4 m/s.
   for (const auto& p : pts) {
-    v.push_back(p.tow_speed);
-    net.push_back(p.ok ? p.net_force() : std::nan(""));
+    v.push_back(p.ok ? p.result.summary.velocity_mean : p.tow_speed);
+    net.push_back(p.net_force());
   }
   std::size_t n_failed = 0;
   for (const auto& p : pts) n_failed += !p.ok;
@@ -93,8 +95,8 @@ int cmd_balance(const BalanceOptions& o) {
   for (auto& e : eq)
     for (std::size_t i = 0; i < pts.size(); ++i)
       if (pts[i].ok && !pts[i].result.summary.steady &&
-          ((i + 1 < pts.size() && pts[i].tow_speed <= e.velocity && e.velocity <= pts[i + 1].tow_speed) ||
-           (i > 0 && pts[i - 1].tow_speed <= e.velocity && e.velocity <= pts[i].tow_speed)))
+          ((i + 1 < pts.size() && v[i] <= e.velocity && e.velocity <= v[i + 1]) ||
+           (i > 0 && v[i - 1] <= e.velocity && e.velocity <= v[i])))
         e.from_unsteady = true;
   // Where the run from rest settles (the forecast), for comparison with the equilibria.
   std::optional<double> vc;
@@ -246,7 +248,7 @@ CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
       "towed force balance: mean foil thrust and hull resistance with the hull held at each of a list of speeds, and the speeds where they balance");
   c->footer(
       "Each speed is a towing-tank run (as forecast --tow-speed). Equilibria are the speeds where\n"
-      "T_S - R_hull changes sign (linear between the listed speeds): stable where it falls with\n"
+      "T_S - R_hull changes sign (linear between the runs' measured mean speeds): stable where it falls with\n"
       "speed. More than one stable equilibrium: the speed reached depends on the start-up. The\n"
       "free boat can also settle away from them (its speed swings within each period; README).\n"
       "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ",\n"

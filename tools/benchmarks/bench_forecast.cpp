@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/simd.hpp"
+#include "design/balance.hpp"
 #include "design/sweep.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
@@ -81,6 +82,15 @@ BENCHMARK(BM_RightHandSide)->Unit(benchmark::kMicrosecond);
 // The sweep the README quotes: 10 bow-foil positions x 10 wave heights (0.05-0.5 m) x 10
 // wavelengths (4-13 m), full forecasts to steady state, 2 worker threads (this machine's cores).
 // Real (wall) time is what a user waits for; counters give the diverged cases.
+// `wavecat balance` at its default list: 25 towed runs (0-1.2 m/s) at H = 0.25 m, lambda = 8 m.
+void BM_Balance25Speeds2Threads(benchmark::State& state) {
+  const wavecat::CaseSpec cs = default_case();
+  std::vector<double> speeds;
+  for (int i = 0; i <= 24; ++i) speeds.push_back(0.05 * i);
+  for (auto _ : state) benchmark::DoNotOptimize(wavecat::towed_balance(cs, speeds, 2));
+}
+BENCHMARK(BM_Balance25Speeds2Threads)->Unit(benchmark::kMillisecond)->Repetitions(5)->UseRealTime()->ReportAggregatesOnly(true);
+
 void BM_Sweep1000Cases2Threads(benchmark::State& state) {
   wavecat::SweepSpec spec;
   spec.base = default_case();

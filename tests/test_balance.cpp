@@ -147,6 +147,8 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
   EXPECT_TRUE(j["forecast_at_stable_equilibrium"].get<bool>());
+  EXPECT_TRUE(j["equilibria"][0]["released_velocity_mps"].is_number());
+  ASSERT_EQ(j["stable_free_speeds_mps"].size(), 1u);  // one stable free speed at 0.25 m / 8 m
   EXPECT_EQ(j["in_calibration_range"], true);
   const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
   // Comment, header, 4 rows, then one '# equilibrium' line per equilibrium.
@@ -177,4 +179,14 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   const auto dir = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --out adir", d);
   EXPECT_EQ(dir.rc, 1);
   EXPECT_EQ(dir.err, "wavecat: error: --out adir: is a directory; give a file name\n");
+}
+
+// The hand-over from towed to free keeps the state: at 0.25 m / 8 m, where the towed equilibrium
+// is the forecast's speed (above), the boat let go there stays at the forecast's speed.
+TEST(Balance, ReleasedFromItsTowedEquilibriumTheBoatKeepsTheForecastSpeedAt025m8m) {
+  CaseSpec cs = shipped_case(0.25, 8.0);
+  const double vc = forecast(cs).summary.velocity_mean;
+  const Summary s = release_from_tow(cs, vc);
+  EXPECT_TRUE(s.steady);
+  EXPECT_NEAR(s.velocity_mean, vc, 0.005 * vc);
 }

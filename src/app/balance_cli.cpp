@@ -18,6 +18,7 @@
 
 #include "app/case_options.hpp"
 #include "calibration/envelope.hpp"
+#include "calibration/calibration.hpp"  // parallel_for
 #include "design/balance.hpp"
 #include "design/sweep.hpp"
 #include "io/files.hpp"
@@ -98,6 +99,17 @@ int cmd_balance(const BalanceOptions& o) {
           ((i + 1 < pts.size() && v[i] <= e.velocity && e.velocity <= v[i + 1]) ||
            (i > 0 && v[i - 1] <= e.velocity && e.velocity <= v[i])))
         e.from_unsteady = true;
+  // Each stable equilibrium: let the boat go from its towed state and see where it settles.
+  std::vector<Release> released(eq.size());
+  parallel_for(static_cast<int>(eq.size()), threads, [&](int i) {
+    if (!eq[i].stable) return;
+    try {
+      released[i].summary = release_from_tow(cs, eq[i].velocity);
+      released[i].ok = true;
+    } catch (const std::exception& e) {
+      released[i].message = e.what();
+    }
+  });
   // Where the run from rest settles (the forecast), for comparison with the equilibria.
   std::optional<double> vc;
   std::string vc_error;
@@ -118,6 +130,16 @@ int cmd_balance(const BalanceOptions& o) {
     for (const auto& e : eq)
       if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;
   }
+  // More than one stable free speed: a release settles away from the forecast from rest.
+  std::vector<double> free_speeds;
+  if (vc) free_speeds.push_back(*vc);
+  for (const auto& r : released)
+    if (r.ok) {
+      const double x = r.summary.velocity_mean;
+      bool seen = false;
+      for (const double y : free_speeds) seen = seen || std::abs(x - y) <= std::max(0.03 * std::abs(y), 0.01);
+      if (!seen) free_speeds.push_back(x);
+    }
   std::string range_note;
   std::optional<bool> inside;
   if (env) {
@@ -151,9 +173,13 @@ int cmd_balance(const BalanceOptions& o) {
     }
     // The equilibria as trailing comment lines, so tools/plot marks the ones found here rather
     // than recomputing them with rules of its own.
-    for (const auto& e : eq)
+    for (std::size_t i = 0; i < eq.size(); ++i) {
+      const auto& e = eq[i];
       text += "# equilibrium " + format_value(e.velocity) + " m/s " + (e.stable ? "stable" : "unstable") +
-              " slope " + format_value(e.slope) + " N s/m" + (e.from_unsteady ? " beside-unsteady" : "") + "\n";
+              " slope " + format_value(e.slope) + " N s/m" + (e.from_unsteady ? " beside-unsteady" : "");
+      if (released[i].ok) text += " released-to " + format_value(released[i].summary.velocity_mean) + " m/s";
+      text += "\n";
+    }
     write_file_atomically(o.out, text);
   }
 
@@ -183,14 +209,21 @@ int cmd_balance(const BalanceOptions& o) {
     }
     j["points"] = arr;
     nlohmann::ordered_json ej = nlohmann::ordered_json::array();
-    for (const auto& e : eq)
+    for (std::size_t i = 0; i < eq.size(); ++i) {
+      const auto& e = eq[i];
+      const auto& r = released[i];
       ej.push_back({{"velocity_mps", e.velocity}, {"stable", e.stable}, {"slope_N_s_per_m", e.slope},
-                    {"from_unsteady_points", e.from_unsteady}});
+                    {"from_unsteady_points", e.from_unsteady},
+                    {"released_velocity_mps", r.ok ? nlohmann::ordered_json(r.summary.velocity_mean) : nlohmann::ordered_json(nullptr)},
+                    {"released_steady", r.ok ? nlohmann::ordered_json(r.summary.steady) : nlohmann::ordered_json(nullptr)},
+                    {"released_error", r.message.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.message)}});
+    }
     j["equilibria"] = ej;
     j["stable_equilibria"] = static_cast<int>(std::count_if(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; }));
     j["forecast_velocity_mps"] = vc ? nlohmann::ordered_json(*vc) : nlohmann::ordered_json(nullptr);
     j["forecast_error"] = vc ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(vc_error);
     j["forecast_at_stable_equilibrium"] = matches ? nlohmann::ordered_json(*matches) : nlohmann::ordered_json(nullptr);
+    j["stable_free_speeds_mps"] = free_speeds;
     j["in_calibration_range"] = inside ? nlohmann::ordered_json(*inside) : nlohmann::ordered_json(nullptr);
     j["calibration_range_note"] = inside ? nlohmann::ordered_json(range_note) : nlohmann::ordered_json(nullptr);
     j["out"] = o.out.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.out);
@@ -218,20 +251,32 @@ int cmd_balance(const BalanceOptions& o) {
                 format_g(speeds.back(), 6).c_str(),
                 n_failed ? (" between the " + std::to_string(n_failed) + " failed speeds").c_str() : "");
   } else {
-    for (const auto& e : eq)
+    for (std::size_t i = 0; i < eq.size(); ++i) {
+      const auto& e = eq[i];
       std::printf("  equilibrium %s m/s, %s (d net/dV = %s N s/m)%s\n", g(e.velocity, 3).c_str(),
                   e.stable ? "stable" : "unstable", g(e.slope, 1).c_str(),
                   e.from_unsteady ? "  (beside a towed run that was not steady)" : "");
+      if (released[i].ok)
+        std::printf("      let go from the towed state there, the free boat settles at %s m/s%s\n",
+                    g(released[i].summary.velocity_mean, 4).c_str(), released[i].summary.steady ? "" : " (not steady)");
+      else if (e.stable)
+        std::printf("      let go from the towed state there: %s\n", released[i].message.c_str());
+    }
   }
   if (vc)
     std::printf("  self-propelled forecast from rest: V_C = %s m/s%s\n", g(*vc, 4).c_str(),
                 nearest ? (", nearest equilibrium " + g(eq[*nearest].velocity, 3) + " m/s").c_str() : "");
   else
     std::printf("  self-propelled forecast from rest failed: %s\n", vc_error.c_str());
-  if (matches && !*matches)
-    std::printf("  note: the free boat settles away from every stable towed equilibrium: at its speed its mean\n"
-                "        forces differ from the towed ones (its surge is free; each towed run starts from rest\n"
-                "        at its speed, and the passive foils can settle into another flapping response)\n");
+  if (free_speeds.size() > 1) {
+    std::string list;
+    for (const double x : free_speeds) list += (list.empty() ? "" : ", ") + g(x, 3);
+    std::printf("  note: the free boat has %zu stable speeds here (%s m/s; the first from rest): the start-up\n"
+                "        decides which one it sails at\n", free_speeds.size(), list.c_str());
+  } else if (matches && !*matches) {
+    std::printf("  note: the free boat from rest settles away from every stable towed equilibrium: at its\n"
+                "        speed its mean forces differ from the towed runs' (each starts from rest at its speed)\n");
+  }
   if (inside)
     std::printf("  calibration range %s\n", *inside ? ("inside (" + range_note + ")").c_str()
                                                   : ("OUTSIDE: " + range_note + ": coefficients extrapolated").c_str());
@@ -252,7 +297,8 @@ CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
       "speed. More than one stable equilibrium: the speed reached depends on the start-up. The\n"
       "free boat can also settle away from them (its speed swings within each period; README).\n"
       "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ",\n"
-      "then one '# equilibrium V m/s stable|unstable slope S N s/m' line per equilibrium.");
+      "then one '# equilibrium V m/s stable|unstable slope S N s/m [released-to V m/s]' line per\n"
+      "equilibrium. Each stable one is also tried free: towed there for 80 s, then let go.");
   c->add_option("--wave-height", o->wave_height, "regular wave height H (crest to trough), m")->required();
   c->add_option("--wavelength", o->wavelength, "wavelength lambda, m")->required();
   c->add_option("--heading", o->heading, "head | following");

@@ -61,6 +61,24 @@ std::vector<Equilibrium> equilibria_of(const std::vector<double>& v, const std::
   return out;
 }
 
+Summary release_from_tow(const CaseSpec& base, double speed, double tow_time) {
+  BuildOptions towed = base.build;
+  towed.switches.tow_speed = speed;
+  const Model mt = build_model(base.vessel, base.coef, base.wave, towed);
+  RunOptions ro = base.run;
+  ro.observer = nullptr;
+  ro.stop_when_steady = false;
+  ro.duration = tow_time;
+  State held;
+  (void)run(mt, rest_state(mt), ro, &held);
+  BuildOptions free = base.build;
+  free.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
+  const Model mf = build_model(base.vessel, base.coef, base.wave, free);
+  RunOptions rf = base.run;
+  rf.observer = nullptr;
+  return run(mf, held, rf);
+}
+
 std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<double>& speeds,
                                         int threads) {
   if (speeds.empty()) throw std::invalid_argument("--speeds: at least one speed is needed");

@@ -6,14 +6,14 @@
 // slower one forward), unstable where it rises. The view of the paper's ref. [11] (thrust and
 // resistance curves).
 //
-// A diagnostic, not a second forecast: each towed run starts from rest at its speed with the
-// surge held, while the free boat's speed swings within each encounter period (0.35-0.62 m/s at
-// 0.20 m / 8 m, driven by the ~200 N Froude-Krylov surge force) and the foils' thrust is not
-// linear in the inflow; where the passive foils have more than one flapping response at a speed,
-// the two can also settle on different ones. Either way their mean forces differ. Measured with the shipped set:
-// at 0.25 m / 8 m the stable towed equilibrium is 0.829 m/s against the forecast's 0.831 m/s;
-// at 0.20 m / 8 m the only one is 0.705 m/s while the free boat sails at 0.473 m/s, where its
-// stern foil gives 5.6 N of thrust against 10.4 N towed at 0.45-0.5 m/s.
+// A diagnostic, not a second forecast. A stable towed equilibrium is a state the free boat can
+// also hold, but not necessarily the one its start from rest reaches: let go from the towed
+// state (release_from_tow), the boat stays near it where the forecast from rest ends elsewhere.
+// Measured with the shipped set:
+// at 0.25 m / 8 m the stable towed equilibrium is 0.829 m/s and the forecast 0.831 m/s; at
+// 0.20 m / 8 m the only one is 0.705 m/s, the forecast from rest 0.473 m/s (its stern foil
+// gives 5.6 N of thrust where towed runs at 0.45-0.5 m/s give 10.4 N), and the boat released
+// at 0.70 m/s stays at 0.708 m/s: two stable free speeds, of which the start-up picks one.
 #include <limits>
 #include <string>
 #include <vector>
@@ -47,12 +47,26 @@ struct Equilibrium {
   bool from_unsteady = false;
 };
 
+/// Where the free boat settles when let go from a towed state (release_from_tow).
+struct Release {
+  bool ok = false;
+  std::string message;  ///< why not, when !ok
+  Summary summary;      ///< of the free part
+};
+
 /// Sign changes of net(v) (v increasing). Values within 1e-9 of the largest |net| count as zero;
 /// a run of zeros is one equilibrium at its middle, classified by the signs beside it (a touch,
 /// + 0 +, is none; at an end of the curve, by its one side). Non-finite entries break the curve:
 /// no crossing is claimed across them. from_unsteady is left false (the caller knows).
 std::vector<Equilibrium> equilibria_of(const std::vector<double>& speeds,
                                        const std::vector<double>& net);
+
+/// The free boat let go from the towed state: towed from rest at `speed` for `tow_time` s (the
+/// flapping settles in far less), then the carriage released and the run continued with
+/// base.run (steady detection, base.run.duration more seconds) from that state. Where the boat
+/// settles is another stable state of the free boat when it differs from the forecast from rest:
+/// the start-up decides between them. Throws like forecast().
+Summary release_from_tow(const CaseSpec& base, double speed, double tow_time = 80.0);
 
 /// Towed runs of `base` (its vessel, coefficients, sea state, run options) at each speed, on
 /// `threads` workers, each in its own slot: the same result for any thread count. Failed runs

@@ -13,11 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "app/case_options.hpp"
-#include "calibration/envelope.hpp"
 #include "calibration/calibration.hpp"  // parallel_for
 #include "design/balance.hpp"
 #include "design/sweep.hpp"
@@ -72,11 +70,11 @@ int cmd_balance(const BalanceOptions& o) {
     if (std::filesystem::is_directory(o.out, ec))
       throw std::invalid_argument("--out " + o.out + ": is a directory; give a file name");
   }
-  const auto env = coefficients_envelope(o.coefficients_file);  // a malformed table fails first
+  const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed table fails first
   // The sea state and vessel once, before the runs: a wave above the breaking limit is bad input
   // (exit 1), not a curve of failed points.
   (void)build_model(cs.vessel, cs.coef, cs.wave, cs.build);
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.threads;  // parallel_for: 0 = hardware concurrency
 
   const std::vector<BalancePoint> pts = towed_balance(cs, speeds, threads);
   std::vector<double> v, net;
@@ -140,13 +138,6 @@ int cmd_balance(const BalanceOptions& o) {
       for (const double y : free_speeds) seen = seen || std::abs(x - y) <= std::max(0.03 * std::abs(y), 0.01);
       if (!seen) free_speeds.push_back(x);
     }
-  std::string range_note;
-  std::optional<bool> inside;
-  if (env) {
-    const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
-    inside = why.empty();
-    range_note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
-  }
 
   // Everything that decides the curve, for the CSV's first line.
   std::string settings = "H=" + format_g(cs.wave.height, 10) + " m, lambda=" + format_g(cs.wave.wavelength, 10) +
@@ -224,8 +215,7 @@ int cmd_balance(const BalanceOptions& o) {
     j["forecast_error"] = vc ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(vc_error);
     j["forecast_at_stable_equilibrium"] = matches ? nlohmann::ordered_json(*matches) : nlohmann::ordered_json(nullptr);
     j["stable_free_speeds_mps"] = free_speeds;
-    j["in_calibration_range"] = inside ? nlohmann::ordered_json(*inside) : nlohmann::ordered_json(nullptr);
-    j["calibration_range_note"] = inside ? nlohmann::ordered_json(range_note) : nlohmann::ordered_json(nullptr);
+    add_range_json(j, range);
     j["out"] = o.out.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.out);
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -277,9 +267,9 @@ int cmd_balance(const BalanceOptions& o) {
     std::printf("  note: the free boat from rest settles away from every stable towed equilibrium: at its\n"
                 "        speed its mean forces differ from the towed runs' (each starts from rest at its speed)\n");
   }
-  if (inside)
-    std::printf("  calibration range %s\n", *inside ? ("inside (" + range_note + ")").c_str()
-                                                  : ("OUTSIDE: " + range_note + ": coefficients extrapolated").c_str());
+  if (range.inside)
+    std::printf("  calibration range %s\n", *range.inside ? ("inside (" + range.note + ")").c_str()
+                                                        : ("OUTSIDE: " + range.note + ": coefficients extrapolated").c_str());
   if (!o.out.empty()) std::printf("  written to %s\n", o.out.c_str());
   return 0;
 }
@@ -306,10 +296,7 @@ CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
   c->add_option("--out", o->out, "also write the curve as CSV");
   c->add_flag("--json", o->json, "print one JSON object instead of the table");
-  c->add_option("--wave-theory", o->theory, "airy | stokes5 (Fenton 1985 fifth order)");
-  c->add_option("--depth", o->depth, "water depth, m")->capture_default_str();
-  c->add_option("--dt", o->dt, "time step, s")->capture_default_str();
-  c->add_option("--duration", o->duration, "longest simulated time per speed, s")->capture_default_str();
+  add_run_setting_options(c, o->theory, o->depth, o->dt, o->duration, "longest simulated time per speed, s");
   add_vessel_options(c, o->vessel_file, o->coefficients_file, o->sets);
   run = [o] { return cmd_balance(*o); };
   return c;

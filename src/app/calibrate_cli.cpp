@@ -15,7 +15,6 @@
 
 #include "app/case_options.hpp"
 #include "calibration/calibration.hpp"
-#include "calibration/envelope.hpp"
 #include "calibration/reference_data.hpp"
 #include "calibration/uncertainty.hpp"
 #include "calibration/validation.hpp"
@@ -328,12 +327,6 @@ std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::strin
   } catch (const std::exception&) {
     return std::nullopt;  // a perturbed run diverged: no band rather than no forecast
   }
-}
-
-std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file) {
-  const std::optional<std::string> cf = coefficients_file_in_use(coefficients_file);
-  if (!cf) return std::nullopt;
-  return load_calibration_envelope(*cf);  // malformed table: an error
 }
 
 }  // namespace wavecat::app

@@ -10,17 +10,40 @@
 
 namespace wavecat::app {
 
-std::string format_g(double x, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
-
 std::optional<std::string> coefficients_file_in_use(const std::string& option) {
   if (!option.empty()) return option;
   const std::string d = default_coefficients_path();
   if (std::filesystem::exists(d)) return d;
   return std::nullopt;
+}
+
+std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file) {
+  const std::optional<std::string> cf = coefficients_file_in_use(coefficients_file);
+  if (!cf) return std::nullopt;
+  return load_calibration_envelope(*cf);  // malformed table: an error
+}
+
+RangeCheck check_calibration_range(const CaseSpec& cs, const std::string& coefficients_file) {
+  RangeCheck rc;
+  const auto env = coefficients_envelope(coefficients_file);
+  if (!env) return rc;
+  const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
+  rc.inside = why.empty();
+  rc.note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
+  return rc;
+}
+
+void add_range_json(nlohmann::ordered_json& j, const RangeCheck& rc) {
+  j["in_calibration_range"] = rc.inside ? nlohmann::ordered_json(*rc.inside) : nlohmann::ordered_json(nullptr);
+  j["calibration_range_note"] = rc.inside ? nlohmann::ordered_json(rc.note) : nlohmann::ordered_json(nullptr);
+}
+
+void add_run_setting_options(CLI::App* c, std::string& theory, double& depth, double& dt, double& duration,
+                             const std::string& duration_help) {
+  c->add_option("--wave-theory", theory, "airy | stokes5 (Fenton 1985 fifth order)");
+  c->add_option("--depth", depth, "water depth, m")->capture_default_str();
+  c->add_option("--dt", dt, "time step, s")->capture_default_str();
+  c->add_option("--duration", duration, duration_help)->capture_default_str();
 }
 
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/envelope.hpp"
+#include "io/format.hpp"
 #include "sim/forecast.hpp"
 
 namespace wavecat::app {
@@ -41,12 +42,28 @@ void set_regular_wave(double wave_height, double wavelength, const std::string& 
 void apply_run_settings(double depth, double dt, double duration, const std::string& theory,
                         CaseSpec& cs);
 
-std::string format_g(double x, int digits = 10);
+using wavecat::format_g;  // io/format.hpp
 
 /// The [envelope] of the coefficients file a command uses (default calibration/coefficients.toml
 /// when it exists); nullopt when there is no file or it has no [envelope]. A malformed table is
-/// a one-line std::runtime_error. Defined in app/calibrate_cli.cpp.
+/// a one-line std::runtime_error.
 std::optional<CalibrationEnvelope> coefficients_envelope(const std::string& coefficients_file);
+
+/// Whether a case's sea state lies inside the envelope of its coefficients file (inside unset:
+/// no file, or no [envelope]) and the note that goes with it: why outside, or the envelope.
+struct RangeCheck {
+  std::optional<bool> inside;
+  std::string note;
+};
+RangeCheck check_calibration_range(const CaseSpec& cs, const std::string& coefficients_file);
+
+/// `in_calibration_range` and `calibration_range_note` of a --json object (null when unset).
+void add_range_json(nlohmann::ordered_json& j, const RangeCheck& rc);
+
+/// Registers --wave-theory, --depth, --dt and --duration (with their defaults shown) on the
+/// commands that keep their own option structs (sweep, optimise, balance).
+void add_run_setting_options(CLI::App* c, std::string& theory, double& depth, double& dt, double& duration,
+                             const std::string& duration_help);
 
 /// The `forecast --json` object: result_fields() with `steady` as a bool, step counts as
 /// integers and NaN (e.g. time_to_steady_s when not steady) as null.

@@ -150,27 +150,6 @@ int cmd_params(bool json, const CaseOptions& o) {
   return 0;
 }
 
-/// Whether the case's sea state lies inside the envelope of the coefficients file (nullopt: the
-/// file has no [envelope], or there is no coefficients file) and the note that goes with it.
-struct RangeCheck {
-  std::optional<bool> inside;
-  std::string note;  ///< why outside, or the envelope when inside
-};
-RangeCheck check_calibration_range(const CaseSpec& cs, const CaseOptions& o) {
-  RangeCheck rc;
-  const auto env = coefficients_envelope(o.coefficients_file);
-  if (!env) return rc;
-  const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
-  rc.inside = why.empty();
-  rc.note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
-  return rc;
-}
-
-void add_range_json(nlohmann::ordered_json& j, const RangeCheck& rc) {
-  j["in_calibration_range"] = rc.inside ? nlohmann::ordered_json(*rc.inside) : nlohmann::ordered_json(nullptr);
-  j["calibration_range_note"] = rc.inside ? nlohmann::ordered_json(rc.note) : nlohmann::ordered_json(nullptr);
-}
-
 void print_range(const RangeCheck& rc) {
   if (!rc.inside) return;
   std::cout << "  " << std::left << std::setw(28) << "calibration range" << std::right << std::setw(12)
@@ -180,7 +159,7 @@ void print_range(const RangeCheck& rc) {
 
 int cmd_forecast(const CaseOptions& o) {
   CaseSpec cs = make_case(o, RunOptions{}.duration);
-  const RangeCheck range = check_calibration_range(cs, o);  // a malformed [envelope] fails first
+  const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed [envelope] fails first
   const ForecastResult r = forecast(cs);
   // The +-1 sigma band costs 12 perturbed forecasts (~0.2 s on 2 cores); --no-band skips it.
   const std::optional<double> vstd =
@@ -204,7 +183,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
   require_output_directory(out_path, "--out");  // names a missing directory before the run
-  const RangeCheck range = check_calibration_range(cs, o);
+  const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength

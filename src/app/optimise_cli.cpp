@@ -400,10 +400,7 @@ CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--history", o->history, "write the convergence history CSV, one row per evaluation");
   c->add_flag("--json", o->json, "print one JSON object instead of the table");
   c->add_option("--threads", o->threads, "worker threads for the sea states of one design (default: hardware concurrency)");
-  c->add_option("--wave-theory", o->theory, "airy | stokes5 (Fenton 1985 fifth order)");
-  c->add_option("--depth", o->depth, "water depth, m")->capture_default_str();
-  c->add_option("--dt", o->dt, "time step, s")->capture_default_str();
-  c->add_option("--duration", o->duration, "longest simulated time per forecast, s")->capture_default_str();
+  add_run_setting_options(c, o->theory, o->depth, o->dt, o->duration, "longest simulated time per forecast, s");
   add_vessel_options(c, o->vessel_file, o->coefficients_file, o->sets);
   run = [o] { return cmd_optimise(*o); };
   return c;

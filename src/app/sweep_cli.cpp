@@ -302,10 +302,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
   c->add_flag("--resume", o->resume, "keep the complete rows of an existing --out file with the same header and run the rest");
   c->add_option("--out", o->out, "output CSV file (overwritten unless --resume)")->required();
-  c->add_option("--wave-theory", o->theory, "airy | stokes5 (Fenton 1985 fifth order)");
-  c->add_option("--depth", o->depth, "water depth, m")->capture_default_str();
-  c->add_option("--dt", o->dt, "time step, s")->capture_default_str();
-  c->add_option("--duration", o->duration, "longest simulated time per case, s")->capture_default_str();
+  add_run_setting_options(c, o->theory, o->depth, o->dt, o->duration, "longest simulated time per case, s");
   add_vessel_options(c, o->vessel_file, o->coefficients_file, o->sets);
   run = [o] { return cmd_sweep(*o); };
   return c;

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "io/files.hpp"
+#include "io/format.hpp"
 
 namespace wavecat {
 
@@ -15,18 +16,9 @@ namespace {
   throw std::runtime_error(toml_where(path, r) + ": [envelope] " + m);
 }
 
-/// %g with 6 significant digits: 0.15, 12, 0.30000000000000004 -> 0.3.
-std::string g6(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", x);
-  return b;
-}
-
-std::string g17(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
-}
+/// 6 significant digits in messages (0.30000000000000004 -> 0.3), 17 (round trip) in the file.
+std::string g6(double x) { return format_g(x, 6); }
+std::string g17(double x) { return format_g(x, 17); }
 
 
 void read_range(const std::string& path, const toml::table& t, const toml::source_region& table_src,

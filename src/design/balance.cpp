@@ -6,16 +6,10 @@
 #include <stdexcept>
 
 #include "calibration/calibration.hpp"  // parallel_for
+#include "io/format.hpp"
 
 namespace wavecat {
 
-namespace {
-std::string gs(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", x);
-  return b;
-}
-}  // namespace
 
 std::vector<Equilibrium> equilibria_of(const std::vector<double>& v, const std::vector<double>& f) {
   const std::size_t n = std::min(v.size(), f.size());
@@ -87,9 +81,9 @@ std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<
                                 std::to_string(kMaxBalanceSpeeds));
   for (std::size_t i = 0; i < speeds.size(); ++i) {
     if (!std::isfinite(speeds[i]) || speeds[i] < -5.0 || speeds[i] > 10.0)
-      throw std::invalid_argument("--speeds: " + gs(speeds[i]) + " m/s: each must be in [-5, 10] m/s");
+      throw std::invalid_argument("--speeds: " + format_g(speeds[i], 6) + " m/s: each must be in [-5, 10] m/s");
     if (i > 0 && !(speeds[i] > speeds[i - 1]))
-      throw std::invalid_argument("--speeds: must increase (" + gs(speeds[i - 1]) + " then " + gs(speeds[i]) +
+      throw std::invalid_argument("--speeds: must increase (" + format_g(speeds[i - 1], 6) + " then " + format_g(speeds[i], 6) +
                                   " m/s)");
   }
   std::vector<BalancePoint> pts(speeds.size());

@@ -69,8 +69,8 @@ std::vector<Equilibrium> equilibria_of(const std::vector<double>& speeds,
 Summary release_from_tow(const CaseSpec& base, double speed, double tow_time = 80.0);
 
 /// Towed runs of `base` (its vessel, coefficients, sea state, run options) at each speed, on
-/// `threads` workers, each in its own slot: the same result for any thread count. Failed runs
-/// (diverged, invalid) are points with ok = false. Throws std::invalid_argument for an empty or
+/// `threads` workers (0: hardware concurrency), each in its own slot: the same result for any
+/// thread count. Failed runs (diverged, invalid) are points with ok = false. Throws std::invalid_argument for an empty or
 /// unsorted list, more than kMaxBalanceSpeeds speeds or one outside [-5, 10] m/s.
 std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<double>& speeds,
                                         int threads);

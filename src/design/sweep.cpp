@@ -16,17 +16,14 @@
 #include <thread>
 
 #include "io/files.hpp"
+#include "io/format.hpp"
 #include "sim/simulator.hpp"
 #include "vessel/parameters.hpp"
 
 namespace wavecat {
 namespace {
 
-std::string short_num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+std::string short_num(double x) { return format_g(x, 10); }
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

@@ -284,8 +284,8 @@ CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run) {
   c->footer(
       "Each speed is a towing-tank run (as forecast --tow-speed). Equilibria are the speeds where\n"
       "T_S - R_hull changes sign (linear between the runs' measured mean speeds): stable where it falls with\n"
-      "speed. The free boat can hold more than one stable speed (each stable equilibrium is let\n"
-      "go below to find them); the start-up decides which one it reaches (README, `balance`).\n"
+      "speed. The free boat can hold more than one stable speed (each stable equilibrium is also\n"
+      "tried free, below); the start-up decides which one it reaches (README, `balance`).\n"
       "CSV (--out): '# wavecat balance: ...' line, then " + std::string(kCsvHeader) + ",\n"
       "then one '# equilibrium V m/s stable|unstable slope S N s/m [released-to V m/s]' line per\n"
       "equilibrium. Each stable one is also tried free: towed there for 80 s, then let go.");

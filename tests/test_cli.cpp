@@ -98,6 +98,12 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       // A tiny step ran 2.4e11 steps (a hang, found in session 6); so would a huge step count.
       {ok + "--dt 1e-9", "--dt"},
       {ok + "--dt 0.001 --duration 100000", "--duration / --dt"},
+      // Session-8 review: an empty value was read as 0 (a still-water run), water shallower
+      // than the foils gave a plausible speed, and a repeated --set kept the last one silently.
+      {"--wave-height '' --wavelength 8", "--wave-height: no value given"},
+      {ok + "--tow-speed ''", "--tow-speed: no value given"},
+      {ok + "--depth 0.5", "--depth = 0.5 m: must exceed 1.158 m"},
+      {ok + "--set foil1.x=0.5 --set foil1.x=0.6", "--set foil1.x: given twice"},
   };
   for (const Case& c : cases) {
     const Result r = wavecat("forecast " + c.args + " --json");
@@ -272,4 +278,107 @@ TEST(Cli, OptimiseIntoAMissingDirectoryFailsBeforeSearching) {
   EXPECT_NE(d.err.find("--out-vessel " + adir + ": is a directory"), std::string::npos) << d.err;
   EXPECT_FALSE(std::filesystem::exists(hist));
   std::filesystem::remove(adir);
+}
+
+// Reference: the session-8 review. A coefficients or vessel file that sets nothing (empty, or cut
+// off before its first table) ran the built-in defaults unnoticed (1.83 m/s against the
+// calibrated 0.83 m/s); now it is a one-line error. A partial file still runs, with a warning on
+// stderr after the result that names what keeps its default.
+TEST(Cli, EmptyParameterFilesAreRefusedAndPartialOnesWarned) {
+  const std::string empty = temp_path("empty.toml"), header = temp_path("header_only.toml"),
+                    part = temp_path("part.toml");
+  { std::ofstream(empty) << ""; }
+  { std::ofstream(header) << "[coef]\n"; }
+  { std::ofstream(part) << "[coef]\nform_factor = 0.2\n"; }
+  for (const std::string& f : {empty, header}) {
+    const Result r = wavecat("forecast --wave-height 0.25 --wavelength 8 --coefficients " + quote(f));
+    SCOPED_TRACE(r.err);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(lines_of(r.err).size(), 1u);
+    EXPECT_NE(r.err.find(f + ": sets no coefficients"), std::string::npos);
+    EXPECT_EQ(r.out, "");
+  }
+  const Result v = wavecat("forecast --wave-height 0.25 --wavelength 8 --vessel " + quote(empty));
+  EXPECT_EQ(v.status, 1);
+  EXPECT_NE(v.err.find(empty + ": sets no vessel parameters"), std::string::npos) << v.err;
+  const Result p = wavecat("forecast --wave-height 0.1 --wavelength 8 --duration 60 --no-band --coefficients " + quote(part));
+  EXPECT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.err.find("warning: " + part + " sets 1 of the "), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("keep their built-in defaults"), std::string::npos) << p.err;
+  for (const std::string& f : {empty, header, part}) std::remove(f.c_str());
+}
+
+// Reference: the session-8 review. An output naming one of the command's inputs (or another of
+// its outputs) replaced the input with exit 0; now the command refuses before running, and the
+// input is unchanged.
+TEST(Cli, AnOutputThatIsAnInputOrAnotherOutputIsRefused) {
+  const std::string vessel = temp_path("v_in.toml");
+  fs::copy_file(std::string(WAVECAT_SOURCE_ROOT) + "/data/vessels/wave-controller.toml", vessel,
+                fs::copy_options::overwrite_existing);
+  const std::string before = read_file(vessel);
+  const Result s = wavecat("simulate --wave-height 0.2 --wavelength 8 --duration 5 --vessel " + quote(vessel) +
+                           " --out " + quote(vessel));
+  EXPECT_EQ(s.status, 1);
+  EXPECT_EQ(lines_of(s.err).size(), 1u) << s.err;
+  EXPECT_NE(s.err.find("the same file as --vessel"), std::string::npos) << s.err;
+  EXPECT_EQ(read_file(vessel), before);
+  const std::string cx = temp_path("cx.toml");
+  fs::remove(cx);
+  const Result c = wavecat("calibrate --out " + quote(cx) + " --report " + quote(cx));
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("the same file as"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(cx));
+  // calibrate's default report (REPORT.md beside --out) is checked too.
+  const std::string rep = temp_path("REPORT.md");
+  const Result d = wavecat("calibrate --out " + quote(fs::path(rep).parent_path().string() + "/REPORT.md"));
+  EXPECT_EQ(d.status, 1);
+  EXPECT_NE(d.err.find("--report"), std::string::npos) << d.err;
+  fs::remove(vessel);
+}
+
+// Reference: the session-8 review. A sweep in which no case finished exited 0; it now exits 1
+// (the CSV keeps each row's reason), while a sweep with some failed rows still exits 0.
+TEST(Cli, SweepWithNoFinishedCaseExitsNonZero) {
+  const std::string out = temp_path("allfail.csv");
+  fs::remove(out);
+  const Result r = wavecat("sweep --wave-height 0.25 --wavelength 8 --duration 0.5 --threads 1 --out " + quote(out));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("no case finished"), std::string::npos) << r.err;
+  EXPECT_NE(read_file(out).find("invalid"), std::string::npos);
+  fs::remove(out);
+}
+
+// Reference: the session-8 review. optimise checked the sea state only inside each evaluation:
+// a wave above the breaking limit ran 8 designs "scored -100" and wrote the history. It is now
+// refused before the first evaluation, in one line, with no file written. A negative --seed (CLI11
+// wrapped it to 2^64 - 1) is refused too.
+TEST(Cli, OptimiseRefusesABreakingWaveAndANegativeSeedBeforeRunning) {
+  const std::string hist = temp_path("h5.csv");
+  fs::remove(hist);
+  const Result r = wavecat("optimise --vary foil1.x=0.2:1.5 --wave-height 5 --wavelength 8 --history " + quote(hist));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("wave.height = 5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(hist));
+  const Result s = wavecat("optimise --vary foil1.x=0.2:1.5 --wave-height 0.2 --wavelength 8 --seed -1 --history " + quote(hist));
+  EXPECT_NE(s.status, 0);
+  EXPECT_NE(s.err.find("--seed"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(hist));
+}
+
+// Reference: the session-8 review. A simulate ended by a signal (Ctrl-C, `timeout`) left its
+// multi-GB F.tmp behind; files.hpp TempFileGuard removes it on SIGINT/SIGTERM/SIGHUP.
+TEST(Cli, SimulateKilledMidRunLeavesNoTemporaryFile) {
+  const std::string out = temp_path("killed.csv");
+  fs::remove(out);
+  fs::remove(out + ".tmp");
+  // 10^6 steps (~10 s of computing) ended by SIGTERM after 1 s.
+  const std::string cmd = "timeout 1 " + quote(WAVECAT_BINARY) +
+                          " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
+                          quote(out) + " >/dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 124);  // timeout's status: the run was ended, not finished
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+  EXPECT_FALSE(fs::exists(out));
 }

@@ -467,12 +467,34 @@ TEST(ReferenceData, DataHashChangesWhenOneValueChanges) {
   write_file(dir + "/cfd_velocity.csv", text);
   EXPECT_NE(wavecat::data_hash(wavecat::load_reference_data(dir)), h0);
 
-  // Filling the missing thrust cell changes it too (missing != any number).
+  // Filling the missing thrust cell changes it too (missing != any number; 0 itself is refused,
+  // see ZeroReferenceValueIsRefused).
   const std::string dir2 = copy_of_bundled();
   std::string thrust = read_file(dir2 + "/cfd_thrust.csv");
-  thrust.replace(thrust.find("0.15,12,"), 8, "0.15,12,0");
+  thrust.replace(thrust.find("0.15,12,"), 8, "0.15,12,1");
   write_file(dir2 + "/cfd_thrust.csv", thrust);
   EXPECT_NE(wavecat::data_hash(wavecat::load_reference_data(dir2)), h0);
+}
+
+// A reference value of 0 cannot be the denominator of a relative error: validate printed +inf %
+// for a row cut to "0.30,12,0.", while calibrate refused it later. The loader refuses it with
+// FILE:LINE:COL (an empty cell stays a missing value).
+TEST(ReferenceData, ZeroReferenceValueIsRefused) {
+  const std::string dir = copy_of_bundled();
+  std::string text = read_file(dir + "/cfd_velocity.csv");
+  const std::size_t at = text.find("0.30,12,0.49");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "0.30,12,0.");
+  write_file(dir + "/cfd_velocity.csv", text);
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
+  try {
+    (void)wavecat::load_reference_data(dir);
+    FAIL() << "a zero V_C was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfd_velocity.csv:" + std::to_string(line) + ":9: velocity_mean_mps must be positive"),
+              std::string::npos) << e.what();
+  }
 }
 
 TEST(ReferenceData, Fnv1a64MatchesTheReferenceVectors) {

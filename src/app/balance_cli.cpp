@@ -221,9 +221,10 @@ int cmd_balance(const BalanceOptions& o) {
     return 0;
   }
 
-  std::printf("wavecat balance: H = %s m, lambda = %s m, %s seas; hull towed at %zu speeds (%s to %s m/s)\n",
+  std::printf("wavecat balance: H = %s m, lambda = %s m, %s seas; hull towed at %zu speed%s (%s to %s m/s)\n",
               format_g(cs.wave.height, 6).c_str(), format_g(cs.wave.wavelength, 6).c_str(),
-              heading_name(cs.wave.heading), speeds.size(), format_g(speeds.front(), 6).c_str(),
+              heading_name(cs.wave.heading), speeds.size(), speeds.size() == 1 ? "" : "s",
+              format_g(speeds.front(), 6).c_str(),
               format_g(speeds.back(), 6).c_str());
   std::printf("  %9s %11s %11s %11s %11s %11s\n", "V (m/s)", "T_S (N)", "R_hull (N)", "net (N)", "T1 (N)", "T2 (N)");
   for (const auto& p : pts) {

@@ -81,7 +81,8 @@ void print_progress(const FitProgress& p) {
 }
 
 int threads_or_default(int t) {
-  if (t < 0) throw std::invalid_argument("--threads = " + std::to_string(t) + ": must be >= 0 (0 = all cores)");
+  if (t < 0 || t > 4096)
+    throw std::invalid_argument("--threads = " + std::to_string(t) + ": must be in [0, 4096] (0: hardware concurrency)");
   return t;
 }
 
@@ -90,7 +91,12 @@ int run_calibrate(const CalibrateOptions& o) {
   const ReferenceSet ref = load_reference_data(o.data_dir.empty() ? default_reference_dir() : o.data_dir);
   Vessel v;
   Coefficients start;  // built-in defaults: the fit does not depend on a previous fit's output
-  load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, start);
+  {
+    std::vector<std::string> unset;
+    const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
+    load_parameter_file(vpath, false, v, start, &unset);
+    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vpath, false, unset));
+  }
   if (!o.start_file.empty()) load_parameter_file(o.start_file, true, v, start);
   check_vessel_consistency(v);
   FitOptions fo;
@@ -104,6 +110,8 @@ int run_calibrate(const CalibrateOptions& o) {
                              : (std::filesystem::path(out).parent_path() / "REPORT.md").string();
   // Fail before the fit, not after it, when an output directory is missing.
   for (const std::string& f : {out, report}) require_output_directory(f);
+  if (same_file(out, report))
+    throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
   FitResult r = calibrate(v, start, ref, cfg, fo);
   write_coefficients_file(out, r);
   write_fit_report(report, r);
@@ -146,11 +154,15 @@ int run_validate(const ValidateOptions& o) {
     throw std::invalid_argument("--holdout = " + o.holdout + ": only 'tank' can be held out");
   Vessel v;
   Coefficients c;
-  load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, c);
+  std::vector<std::string> unset;
+  const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
+  load_parameter_file(vpath, false, v, c, &unset);
+  if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vpath, false, unset));
   vo.fit_start = c;  // built-in defaults, as `calibrate` starts
   const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
   if (cf) {
-    load_parameter_file(*cf, true, v, c);
+    load_parameter_file(*cf, true, v, c, &unset);
+    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(*cf, true, unset));
     vo.covariance = load_coefficient_covariance(*cf);
   }
   check_vessel_consistency(v);

@@ -1,5 +1,8 @@
 #include "app/case_options.hpp"
 
+#include <iostream>
+#include <map>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -46,14 +49,31 @@ void add_run_setting_options(CLI::App* c, std::string& theory, double& depth, do
   c->add_option("--duration", duration, duration_help)->capture_default_str();
 }
 
+std::vector<std::string>& pending_warnings() {
+  static std::vector<std::string> w;
+  return w;
+}
+
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,
                                   std::string* vessel_path, std::string* coef_path) {
   const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
-  load_parameter_file(vp, false, v, c);
+  std::vector<std::string> unset;
+  load_parameter_file(vp, false, v, c, &unset);
+  if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vp, false, unset));
   const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
-  if (cf) load_parameter_file(*cf, true, v, c);
+  if (cf) {
+    load_parameter_file(*cf, true, v, c, &unset);
+    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(*cf, true, unset));
+  }
   const std::string cp = cf ? *cf : "(built-in)";
+  // A parameter set twice is a mistake to report, not a silent "last one wins".
+  std::map<std::string, std::string> given;
+  for (const auto& s : sets) {
+    const std::string name = s.substr(0, s.find('='));
+    if (const auto [it, fresh] = given.emplace(name, s); !fresh)
+      throw std::invalid_argument("--set " + name + ": given twice (" + it->second + ", " + s + ")");
+  }
   for (const auto& s : sets) apply_assignment(s, v, c);
   if (vessel_path) *vessel_path = vp;
   if (coef_path) *coef_path = cp;

@@ -84,9 +84,9 @@ CaseSpec make_case(const CaseOptions& o, double default_duration) {
 }
 
 
-void print_table(const CaseSpec& cs, const ForecastResult& r) {
+void print_table(const CaseSpec& cs, const ForecastResult& r, const char* command = "forecast") {
   const Summary& s = r.summary;
-  std::cout << "wavecat forecast: H = " << cs.wave.height << " m, lambda = " << cs.wave.wavelength
+  std::cout << "wavecat " << command << ": H = " << cs.wave.height << " m, lambda = " << cs.wave.wavelength
             << " m, " << (cs.wave.heading == Heading::Head ? "head" : "following") << " seas, "
             << (cs.wave.theory == WaveTheory::Airy ? "Airy" : "Stokes 5th") << "\n";
   auto row = [](const std::string& name, double v, const std::string& unit, int prec = 4) {
@@ -184,6 +184,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   const std::string tmp = out_path + ".tmp";
   require_output_directory(out_path, "--out");  // names a missing directory before the run
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
+  const TempFileGuard guard(tmp);  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
@@ -231,7 +232,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
   } else {
-    print_table(cs, r);
+    print_table(cs, r, "simulate");
     print_range(range);
     std::cout << "  time history written to " << out_path << "\n";
   }
@@ -245,6 +246,33 @@ CLI::App* add_calibrate_command(CLI::App& app, std::function<int()>& run);  // a
 CLI::App* add_validate_command(CLI::App& app, std::function<int()>& run);   // app/calibrate_cli.cpp
 CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run);  // app/optimise_cli.cpp
 CLI::App* add_balance_command(CLI::App& app, std::function<int()>& run);  // app/balance_cli.cpp
+
+/// An output file may not be one of the command's input files or another of its outputs: a
+/// calibrate with --out F --report F wrote the report over the coefficients and said "written",
+/// and simulate --vessel F --out F replaced the vessel by its time history. (sweep's --out is
+/// also what --resume reads; that is one option, not two.)
+void require_distinct_files(CLI::App* sub) {
+  static const char* kOutputs[] = {"--out", "--report", "--out-vessel", "--history"};
+  static const char* kInputs[] = {"--vessel", "--coefficients", "--sea-states", "--config", "--start", "--thresholds"};
+  std::vector<std::pair<std::string, std::string>> outs, all;
+  auto value_of = [&](const char* name) -> std::string {
+    CLI::Option* o = nullptr;
+    try {
+      o = sub->get_option(name);
+    } catch (const CLI::OptionNotFound&) {
+      return "";
+    }
+    return (o && o->count() > 0 && !o->results().empty()) ? o->results().front() : "";
+  };
+  for (const char* n : kOutputs)
+    if (std::string v = value_of(n); !v.empty()) outs.emplace_back(n, v), all.emplace_back(n, v);
+  for (const char* n : kInputs)
+    if (std::string v = value_of(n); !v.empty()) all.emplace_back(n, v);
+  for (const auto& [on, ov] : outs)
+    for (const auto& [an, av] : all)
+      if (on != an && same_file(ov, av))
+        throw std::invalid_argument(on + " " + ov + ": the same file as " + an + "; give the output another name");
+}
 
 int run_cli(int argc, char** argv) {
   CLI::App app{"wavecat: self-propulsion forecasts for a wave-driven catamaran"};
@@ -272,6 +300,14 @@ int run_cli(int argc, char** argv) {
   std::function<int()> run_balance;
   auto* bal = add_balance_command(app, run_balance);
 
+  // Every option that takes a value refuses an empty one: CLI11 reads "" as 0 for a number, so
+  // `--wave-height ""` ran a still-water forecast.
+  const CLI::Validator non_empty(
+      [](std::string& v) { return v.empty() ? std::string("no value given") : std::string(); }, "", "NONEMPTY");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    for (CLI::Option* opt : sub->get_options())
+      if (opt->get_expected_min() > 0) opt->check(non_empty);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -283,14 +319,22 @@ int run_cli(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*f) return cmd_forecast(fo);
-    if (*s) return cmd_simulate(so, sim_out);
-    if (*p) return cmd_params(params_json, po);
-    if (*sw) return run_sweep();
-    if (*cal) return run_calibrate();
-    if (*val) return run_validate();
-    if (*opt) return run_optimise();
-    if (*bal) return run_balance();
+    for (CLI::App* sub : app.get_subcommands()) require_distinct_files(sub);
+    auto dispatch = [&]() -> int {
+      if (*f) return cmd_forecast(fo);
+      if (*s) return cmd_simulate(so, sim_out);
+      if (*p) return cmd_params(params_json, po);
+      if (*sw) return run_sweep();
+      if (*cal) return run_calibrate();
+      if (*val) return run_validate();
+      if (*opt) return run_optimise();
+      if (*bal) return run_balance();
+      return 1;
+    };
+    const int rc = dispatch();
+    std::cout.flush();
+    for (const std::string& w : pending_warnings()) std::cerr << w << "\n";
+    return rc;
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << e.what() << "\n";
     return 3;

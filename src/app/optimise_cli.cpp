@@ -196,6 +196,22 @@ int cmd_optimise(const OptimiseOptions& o) {
       throw std::runtime_error("--out-vessel " + o.out_vessel + ": is a directory; give a file name");
   }
 
+  // Each sea state once with the baseline design, before the first evaluation and before any
+  // file is written: a wave above the breaking limit (or water shallower than the foils) is bad
+  // input, not eight designs "scored -100" and a history of failures.
+  {
+    std::vector<WaveSpec> waves;
+    if (spec.sea_states.empty()) waves.push_back(spec.base.wave);
+    for (const auto& ss : spec.sea_states) {
+      WaveSpec w = spec.base.wave;
+      w.height = ss.wave_height;
+      w.wavelength = ss.wavelength;
+      w.heading = ss.heading;
+      waves.push_back(w);
+    }
+    for (const WaveSpec& w : waves) (void)build_model(spec.base.vessel, spec.base.coef, w, spec.base.build);
+  }
+
   std::unique_ptr<CheckedLineWriter> hist;
   if (!o.history.empty()) {
     hist = std::make_unique<CheckedLineWriter>("--history", o.history, false, true);  // watchable
@@ -395,7 +411,15 @@ CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--algorithm", o->algorithm, algos + " (default cobyla)");
   c->add_option("--max-evals", o->max_evals, "most objective evaluations")->capture_default_str();
   c->add_option("--xtol", o->xtol, "stop when a step moves every scaled variable by less than this")->capture_default_str();
-  c->add_option("--seed", o->seed, "nlopt::srand seed for isres, crs2, mlsl")->capture_default_str();
+  c->add_option("--seed", o->seed, "nlopt::srand seed for isres, crs2, mlsl")
+      ->capture_default_str()
+      ->check(CLI::Validator(  // CLI11 wraps "-1" to 2^64 - 1 for an unsigned option
+          [](std::string& v) {
+            return (!v.empty() && v.find_first_not_of("0123456789") == std::string::npos)
+                       ? std::string()
+                       : std::string("must be an integer >= 0, got '" + v + "'");
+          },
+          "", "SEED"));
   c->add_option("--out-vessel", o->out_vessel, "write the best design as a vessel file (forecast --vessel reads it)");
   c->add_option("--history", o->history, "write the convergence history CSV, one row per evaluation");
   c->add_flag("--json", o->json, "print one JSON object instead of the table");

@@ -247,8 +247,8 @@ int cmd_sweep(const SweepOptions& o) {
   bar.update(todo.size(), true);
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::printf("wavecat sweep: %zu cases (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%d thread%s)\n",
-              cases.size(), counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, ro.threads,
+  std::printf("wavecat sweep: %zu case%s (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%d thread%s)\n",
+              cases.size(), cases.size() == 1 ? "" : "s", counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, ro.threads,
               ro.threads == 1 ? "" : "s");
 
   if (!spec.sea_states.empty()) {
@@ -275,6 +275,13 @@ int cmd_sweep(const SweepOptions& o) {
     }
   }
   std::fflush(stdout);
+  // Failed cases are rows and the sweep goes on; a sweep in which not one case ran (every row
+  // diverged or invalid, none resumed) is an error for the shell.
+  if (counts[0] == 0 && resumed == 0 && !cases.empty()) {
+    std::fprintf(stderr, "wavecat: error: sweep: no case finished (%zu diverged, %zu invalid; reasons in %s)\n",
+                 counts[1], counts[2], o.out.c_str());
+    return 1;
+  }
   return 0;
 }
 

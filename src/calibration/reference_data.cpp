@@ -200,6 +200,8 @@ std::vector<ReferencePoint> load_hl(const CsvTable& t, const std::string& datase
     p.wave_height_m = *r.fields[0].number;
     p.wavelength_m = *r.fields[1].number;
     p.value = r.fields[value_field].number;
+    // A value of 0 (or below) cannot be a relative error's reference; an empty cell stays missing.
+    if (p.value) require_positive(t, r, value_field);
     p.dataset = dataset;
     p.source_table =
         source_field >= 0 ? r.fields[static_cast<std::size_t>(source_field)].text : source_table;

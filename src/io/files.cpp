@@ -1,6 +1,9 @@
 #include "io/files.hpp"
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -34,8 +37,39 @@ toml::table parse_toml_file(const std::string& path) {
   }
 }
 
+namespace {
+char g_temp_path[4096];
+volatile std::sig_atomic_t g_temp_armed = 0;
+struct sigaction g_previous[3];
+constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+
+extern "C" void remove_temp_and_die(int sig) {
+  if (g_temp_armed) ::unlink(g_temp_path);  // async-signal-safe
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+}  // namespace
+
+TempFileGuard::TempFileGuard(const std::string& path) {
+  if (g_temp_armed || path.size() >= sizeof g_temp_path) return;  // one at a time
+  std::memcpy(g_temp_path, path.c_str(), path.size() + 1);
+  g_temp_armed = 1;
+  owns_ = true;
+  struct sigaction sa {};
+  sa.sa_handler = remove_temp_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &sa, &g_previous[i]);
+}
+
+TempFileGuard::~TempFileGuard() {
+  if (!owns_) return;
+  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_previous[i], nullptr);
+  g_temp_armed = 0;
+}
+
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
+  const TempFileGuard guard(tmp);
   {
     std::ofstream f(tmp, std::ios::binary);
     f << text;
@@ -63,6 +97,19 @@ void require_output_directory(const std::string& path, const std::string& option
   throw std::runtime_error(where(path, option) + ": cannot write file (" +
                            (exists ? dir.string() + " is not a directory)"
                                    : "directory " + dir.string() + " does not exist)"));
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec1, ec2;
+  if (fs::exists(a, ec1) && fs::exists(b, ec2)) {
+    std::error_code ec;
+    const bool eq = fs::equivalent(a, b, ec);
+    return !ec && eq;
+  }
+  const fs::path pa = fs::weakly_canonical(fs::absolute(a, ec1), ec1);
+  const fs::path pb = fs::weakly_canonical(fs::absolute(b, ec2), ec2);
+  return !ec1 && !ec2 && pa == pb;
 }
 
 }  // namespace wavecat

@@ -28,4 +28,22 @@ void require_regular_file(const std::string& path, const std::string& option = "
 /// be lost, by its callers. `option` prefixes the message as for require_regular_file.
 void require_output_directory(const std::string& path, const std::string& option = "");
 
+/// Whether two paths name the same file: the same inode when both exist, else the same
+/// normalised absolute path.
+bool same_file(const std::string& a, const std::string& b);
+
+/// While alive, removes `path` if the process is ended by SIGINT, SIGTERM or SIGHUP (then dies of
+/// that signal as it would have), so an interrupted write leaves no temporary file behind (a
+/// killed 10,000 s simulate left a 2.4 GB run.csv.tmp). One path at a time; not copyable.
+class TempFileGuard {
+ public:
+  explicit TempFileGuard(const std::string& path);
+  ~TempFileGuard();
+  TempFileGuard(const TempFileGuard&) = delete;
+  TempFileGuard& operator=(const TempFileGuard&) = delete;
+
+ private:
+  bool owns_ = false;
+};
+
 }  // namespace wavecat

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/format.hpp"
+
 #include "sim/dynamics.hpp"
 #include "vessel/parameters.hpp"
 
@@ -45,8 +47,9 @@ void solve_equilibrium(Model& m) {
   const Eigen::Vector4d r = residual(x);
   if (!x.allFinite() || r.cwiseAbs().maxCoeff() > 1e-6)
     throw std::runtime_error(
-        "static equilibrium not found: the vessel does not float (check hull.mass, foil masses "
-        "and volumes)");
+        "static equilibrium not found: the vessel does not float, or a foil has no restoring "
+        "moment about its hinge (check hull.mass, hull.lcg, the foil masses and volumes, and "
+        "foil1/foil2.stiffness > 0)");
   const double draft = -(x[0] - h.vcg);
   if (draft >= h.depth)
     throw std::runtime_error("static equilibrium: hull.mass too large, the hull sinks (draft " +
@@ -170,6 +173,23 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     m.system.hinges[i] = Hinge{0, i + 1, fb.hinge_on_hull, Vec2(fb.x_pivot, 0.0)};
     vertical_mass += fb.mass + fb.m33;
   }
+  // The water must be deeper than the foils can reach (hinge depth plus the longer part of the
+  // chord, swung straight down); below the seabed the wave kinematics would be evaluated outside
+  // the fluid, and a forecast at 0.5 m depth gave a plausible-looking 0.142 m/s.
+  double reach = 0.0;
+  std::string deepest;
+  for (int i = 0; i < 2; ++i) {
+    const FoilParams& fp = v.foil[i];
+    const double r = fp.depth + fp.chord * std::max(fp.pivot, 1.0 - fp.pivot);
+    if (r > reach) {
+      reach = r;
+      deepest = "foil" + std::to_string(i + 1);
+    }
+  }
+  if (!(wave.depth > reach))
+    throw std::invalid_argument("--depth = " + format_g(wave.depth, 6) + " m: must exceed " +
+                                format_g(reach, 4) + " m, the deepest reach of " + deepest +
+                                " (" + deepest + ".depth + the chord aft of its hinge)");
   m.heave_natural_omega = std::sqrt(c33 / vertical_mass);
   m.ramp_time = opt.ramp_periods * m.wave.period();
   m.added_resistance_length_factor =

@@ -359,7 +359,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   }
   if (last - first < 1)
     throw std::invalid_argument("duration = " + g10(opt.duration) +
-                                " s: too short for one whole encounter period after start-up");
+                                " s: too short for one whole encounter period after start-up (needs more than ~" +
+                                g10(std::ceil(m.ramp_time + 2.0 * m.wave.period())) + " s: the " +
+                                g10(std::round(m.ramp_time * 100.0) / 100.0) + " s wave ramp, then whole periods of ~" +
+                                g10(std::round(m.wave.period() * 100.0) / 100.0) + " s)");
   Window tot;
   tot.t0 = periods[first].t0;
   tot.t1 = periods[last - 1].t1;

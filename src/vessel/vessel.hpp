@@ -38,14 +38,16 @@ struct FoilParams {
   double stiffness = 100.0;      ///< hinge spring of the pair, N m/rad
   double neutral_angle = 0.0;   ///< spring neutral angle relative to the hull, rad (+ = nose down)
   double damping = 2.0;         ///< hinge viscous damping of the pair, N m s/rad
-  double stop_angle = 0.61;     ///< |hinge angle| where the stops engage, rad
+  double stop_angle = 0.6108652381980153;  ///< |hinge angle| where the stops engage, rad (35 deg)
   double stop_stiffness = 2000; ///< stiffness of the (soft) stops, N m/rad
   int count = 2;                ///< foils in the pair, - (Table 1: four foils in two pairs)
 };
 
 struct Vessel {
   HullParams hull;
-  FoilParams foil[2];           ///< [0] = foil #1 (bow), [1] = foil #2 (stern)
+  /// [0] = foil #1 (bow), [1] = foil #2 (stern). The defaults are the bundled Wave Controller's
+  /// (foil #2 at 3.5 m; with both at 0.5 m, as before, the default vessel could not be built).
+  FoilParams foil[2] = {FoilParams{}, FoilParams{.x = 3.5}};
 };
 
 /// Empirical model coefficients: what calibration fits. Dimensionless unless stated.

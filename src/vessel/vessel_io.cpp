@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
@@ -25,9 +26,10 @@ std::string where(const std::string& path, const toml::source_region& r) { retur
 }  // namespace
 
 void load_parameter_file(const std::string& path, bool coefficients_file, Vessel& v,
-                         Coefficients& c) {
+                         Coefficients& c, std::vector<std::string>* unset) {
   const toml::table tbl = parse_toml_file(path);
   const ParamKind want = coefficients_file ? ParamKind::Coefficient : ParamKind::Vessel;
+  std::set<std::string> seen;
   for (auto&& [section, node] : tbl) {
     const toml::table* sec = node.as_table();
     if (!sec)
@@ -62,8 +64,32 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(where(path, val.source()) + ": " + e.what());
       }
+      seen.insert(name);
     }
   }
+  if (seen.empty())
+    throw std::runtime_error(path + (coefficients_file
+                                         ? ": sets no coefficients (a coefficients file holds them in [coef]; `wavecat params` lists them)"
+                                         : ": sets no vessel parameters (a vessel file holds [hull], [foil1] and [foil2]; `wavecat params` lists them)"));
+  if (unset) {
+    unset->clear();
+    for (const auto& p : parameter_table())
+      if (p.kind == want && !seen.count(p.name)) unset->push_back(p.name);
+  }
+}
+
+std::string partial_file_warning(const std::string& path, bool coefficients_file,
+                                 const std::vector<std::string>& unset) {
+  if (unset.empty()) return "";
+  const ParamKind want = coefficients_file ? ParamKind::Coefficient : ParamKind::Vessel;
+  std::size_t total = 0;
+  for (const auto& p : parameter_table()) total += p.kind == want;
+  std::string names;
+  for (std::size_t i = 0; i < unset.size() && i < 4; ++i) names += (i ? ", " : "") + unset[i];
+  if (unset.size() > 4) names += ", ...";
+  return "warning: " + path + " sets " + std::to_string(total - unset.size()) + " of the " +
+         std::to_string(total) + (coefficients_file ? " coefficients" : " vessel parameters") + "; " +
+         std::to_string(unset.size()) + " (" + names + ") keep their built-in defaults";
 }
 
 void write_vessel_file(const std::string& path, const Vessel& v, const std::string& header) {

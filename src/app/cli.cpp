@@ -91,7 +91,9 @@ void print_table(const CaseSpec& cs, const ForecastResult& r, const char* comman
             << (cs.wave.theory == WaveTheory::Airy ? "Airy" : "Stokes 5th") << "\n";
   auto row = [](const std::string& name, double v, const std::string& unit, int prec = 4) {
     std::cout << "  " << std::left << std::setw(28) << name << std::right << std::setw(12)
-              << std::fixed << std::setprecision(prec) << v << "  " << unit << "\n";
+              << std::fixed << std::setprecision(prec)
+              << (std::abs(v) < 0.5 * std::pow(10.0, -prec) ? 0.0 : v)  // no "-0.0000"
+              << "  " << unit << "\n";
   };
   row("mean speed V_C", s.velocity_mean, "m/s", 4);
   row("thrust foil #1 T1", s.thrust_mean[0], "N", 2);

@@ -102,9 +102,14 @@ double get_parameter(const ParamInfo& p, const Vessel& v, const Coefficients& c)
 }
 
 void set_parameter(const ParamInfo& p, double value, Vessel& v, Coefficients& c) {
-  if (!std::isfinite(value) || value < p.min || value > p.max)
-    throw std::invalid_argument(p.name + " = " + fmt(value) + ": must be in [" + fmt(p.min) +
-                                ", " + fmt(p.max) + "] " + p.unit);
+  if (!std::isfinite(value) || value < p.min || value > p.max) {
+    // The value in its shortest exact form (2.0000001 printed as "2" read as inside [0, 2]), and
+    // no "-" for a dimensionless range.
+    char shortest[32];
+    const auto end = std::to_chars(shortest, shortest + sizeof shortest, value).ptr;
+    throw std::invalid_argument(p.name + " = " + std::string(shortest, end) + ": must be in [" + fmt(p.min) +
+                                ", " + fmt(p.max) + "]" + (p.unit == "-" ? std::string() : " " + p.unit));
+  }
   p.ref(v, c) = value * p.to_si;
 }
 

@@ -170,3 +170,64 @@ TEST(DynamicStall, PitchingThroughStallOvershootsStaticLiftAndCollapsesWhenSlow)
   EXPECT_LT(fast[0], table.attached_slope() * 22.0 * M_PI / 180.0);
   EXPECT_LT(slow[2], 0.02);
 }
+
+// ---- leading-edge-vortex lift (VortexLift) ----------------------------------------------------
+
+namespace {
+
+// Foil pitching alpha(t) = mean + amp sin(omega t) at reduced frequency k with the static
+// separation point; the vortex-lift lag y integrated by RK4. Returns {max cl with vortex lift,
+// max static cl, max |vortex lift|, min vortex lift x sign(alpha)} over the third cycle.
+std::array<double, 4> vortex_cycle(double k, double mean_deg, double amp_deg) {
+  using wavecat::VortexLift;
+  const wavecat::FoilCoefficientTable table{wavecat::FoilModelParams{}};
+  const double U = 1.0, c = 0.48, omega = 2.0 * U * k / c, d = M_PI / 180.0;
+  auto alpha = [&](double t) { return (mean_deg + amp_deg * std::sin(omega * t)) * d; };
+  auto deficit = [&](double t) {
+    const double a = alpha(t);
+    return VortexLift::deficit(table.attached_slope() * a, table(a).separation, a);
+  };
+  auto rate = [&](double t, double y) { return VortexLift::rate(deficit(t), y, U, c); };
+  const int per_cycle = 4000;
+  const double dt = 2.0 * M_PI / omega / per_cycle;
+  double y = deficit(0.0), t = 0.0;
+  std::array<double, 4> r{-1e9, -1e9, 0.0, 1e9};
+  for (long n = 0; n < 3L * per_cycle; ++n) {
+    const double k1 = rate(t, y), k2 = rate(t + 0.5 * dt, y + 0.5 * dt * k1),
+                 k3 = rate(t + 0.5 * dt, y + 0.5 * dt * k2), k4 = rate(t + dt, y + dt * k3);
+    y += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t += dt;
+    if (n >= 2L * per_cycle) {
+      const double a = alpha(t), cs = table(a).cl, v = VortexLift::lift(deficit(t), y, a);
+      r[0] = std::max(r[0], cs + v);
+      r[1] = std::max(r[1], cs);
+      r[2] = std::max(r[2], std::abs(v));
+      r[3] = std::min(r[3], v * (a >= 0 ? 1.0 : -1.0));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+// Physical facts of dynamic stall's vortex lift (McAlister, Carr & McCroskey 1978, NASA TP-1100:
+// a NACA 0012 pitching 12 +- 10 deg at k = 0.1 peaks at a lift coefficient ~30-50 % above the
+// static maximum; Leishman & Beddoes 1989). The model, with the STATIC separation point, must
+// raise the peak above the static one by more than 5 % (measured: 7.4 %, well short of the
+// experiment's 30-50 %: no shedding peak, no lagged separation), stay below the attached-flow lift at
+// the top of the stroke, never push against the lift direction, and vanish in slow pitching
+// (k = 1e-4: below 0.02 in cl) and in steady flow (y = deficit).
+TEST(VortexLift, PitchingThroughStallAddsLiftThatVanishesWhenSlowOrSteady) {
+  const auto fast = vortex_cycle(0.1, 12.0, 10.0);
+  const auto slow = vortex_cycle(1e-4, 12.0, 10.0);
+  std::cout << "[measured] k = 0.1: cl max with vortex " << fast[0] << ", static " << fast[1]
+            << "; k = 1e-4: max |vortex lift| " << slow[2] << "\n";
+  EXPECT_GT(fast[0], 1.05 * fast[1]);
+  const wavecat::FoilCoefficientTable table{wavecat::FoilModelParams{}};
+  EXPECT_LT(fast[0], table.attached_slope() * 22.0 * M_PI / 180.0);
+  EXPECT_GE(fast[3], 0.0);
+  EXPECT_LT(slow[2], 0.02);
+  EXPECT_EQ(wavecat::VortexLift::lift(0.7, 0.7, 0.3), 0.0);
+  EXPECT_EQ(wavecat::VortexLift::rate(0.7, 0.7, 1.0, 0.48), 0.0);
+  EXPECT_LT(wavecat::VortexLift::lift(0.9, 0.2, -0.3), 0.0);  // along the lift, for alpha < 0
+}

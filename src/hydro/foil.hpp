@@ -154,6 +154,37 @@ struct SeparationLag {
   }
 };
 
+/// Leading-edge-vortex lift of dynamic stall, in the spirit of the vortex-lift part of the
+/// Leishman-Beddoes model (1989; T_v = 6 semi-chords for a NACA 0012). When separation spreads
+/// faster than the flow can settle, the lift the separated flow loses, the deficit
+///     d = w(alpha) cl_att (1 - K(f)),   K(f) = ((1 + sqrt f) / 2)^2 (SeparationLag),
+/// is first kept as the circulation of a vortex over the suction side and lost only as that
+/// vortex convects away. Leishman-Beddoes feed the vortex lift by the increments of d and let it
+/// decay with T_v: C_v(t) = int exp(-(t - s)/tau_v) dd(s), which, integrated by parts, is
+/// d - y with y the first-order lag of d, dy/dt = (d - y) / tau_v, tau_v = T_v c / (2 U). Here
+/// only a GROWING deficit makes vortex lift (LB feed it while the angle rises and the vortex is
+/// on the surface): C_v = sign(alpha) max(0, |d| - y), y lagging |d|. In steady flow y = |d|
+/// and the static polar is recovered; a foil pitching or plunging through stall keeps up to the
+/// attached-flow lift for ~tau_v (a lift overshoot that decays). f is the dynamic stall model's
+/// lagged separation point when that model is on, else the static one. Not modelled: the
+/// vortex's aft-moving centre of pressure (pitching-moment break), its shedding time T_vl and
+/// secondary vortices. Scaled by Coefficients::foil_vortex_lift (0 = off).
+struct VortexLift {
+  static constexpr double kTv = 6.0;  ///< vortex decay time constant, semi-chords (NACA 0012)
+  /// Magnitude of the lift deficit of separation state f at alpha (rad), -.
+  static double deficit(double cl_attached, double f, double alpha) {
+    return SeparationLag::weight(alpha) * std::abs(cl_attached) * (1.0 - SeparationLag::kirchhoff(f));
+  }
+  /// Vortex lift coefficient along the lift direction (sign of alpha), -.
+  static double lift(double deficit, double y, double alpha) {
+    return (alpha >= 0.0 ? 1.0 : -1.0) * std::max(0.0, deficit - y);
+  }
+  /// dy/dt, 1/s; speed floored at 0.05 m/s as in SeparationLag.
+  static double rate(double deficit, double y, double speed, double chord) {
+    return (deficit - y) * 2.0 * std::max(speed, 0.05) / (kTv * chord);
+  }
+};
+
 /// Jones' (1938) two-term exponential approximation of Wagner's indicial lift function,
 /// phi(s) = 1 - A1 exp(-b1 s) - A2 exp(-b2 s), s = 2 U t / c (semi-chords travelled). As a state
 /// space: x_i' = -b_i (2U/c) x_i + cl_qs, cl_lag = (1 - A1 - A2) cl_qs + (2U/c)(A1 b1 x1 + A2 b2 x2),

@@ -40,7 +40,7 @@ inline FlowPoint scale_flow(FlowPoint f, double ramp) {
 }  // namespace
 
 bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* out,
-              Vec8* aero_rate) {
+              VecAero* aero_rate) {
   if (aero_rate) aero_rate->setZero();
   const double t = s.t;
   const double rho = m.env.rho, g = m.env.g;
@@ -278,6 +278,18 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
           (*aero_rate)[4 + i] = SeparationLag::rate(fsep, fs_lag, F.speed, fb.chord, cf.foil_stall_lag);
           (*aero_rate)[6 + i] = SeparationLag::angle_rate(alpha_p, F.alpha, F.speed, fb.chord);
         }
+      }
+      const double vl = cf.foil_vortex_lift;
+      if (vl > 0.0) {
+        // Leading-edge-vortex lift (hydro/foil.hpp VortexLift) from the lift deficit of the
+        // separation state: the dynamic stall model's lagged f when on, else the static one.
+        const double fsep = ds > 0.0 ? s.aero[4 + i] : F.separation;
+        const double d = VortexLift::deficit(F.cl_attached, fsep, F.alpha);
+        const double y = s.aero[8 + i];
+        const double dv = vl * VortexLift::lift(d, y, F.alpha);
+        Fcx += dv * F.lx;
+        Fcz += dv * F.lz;
+        if (aero_rate) (*aero_rate)[8 + i] = VortexLift::rate(d, y, F.speed, fb.chord);
       }
       // At the quarter chord: dp/dtheta = (-s x_q, -c x_q).
       ffx += Fcx;

@@ -14,7 +14,7 @@ double wave_ramp(const Model& m, double t);
 /// if the constrained system is singular (a diverged state).
 /// aero_rate (optional) receives the time derivative of s.aero (unsteady foil lift states).
 bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* out = nullptr,
-              Vec8* aero_rate = nullptr);
+              VecAero* aero_rate = nullptr);
 
 /// Builds a consistent state from minimal coordinates: hull CG (x, z, theta) and hinge angles.
 State assemble_state(const Model& m, double x, double z, double theta, double phi1, double phi2);

@@ -64,7 +64,7 @@ struct Window {
 struct RK4Work {
   State s2, s3, s4;
   Vec9 a1, a2, a3, a4;
-  Vec8 r1, r2, r3, r4;  // rates of the foil flow states
+  VecAero r1, r2, r3, r4;  // rates of the foil flow states
   Vec4 lam;
 };
 
@@ -106,7 +106,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   RK4Work w;
   Outputs out;
   Vec4 lam;
-  auto rhs = [&](const State& st, Vec9& qdd, Vec8& aero_rate, Outputs* o) {
+  auto rhs = [&](const State& st, Vec9& qdd, VecAero& aero_rate, Outputs* o) {
     ++sum.rhs_evaluations;
     if (!evaluate(m, st, qdd, lam, o, &aero_rate) || !qdd.allFinite())
       throw SimulationDiverged(st.t, "singular or non-finite equations of motion");
@@ -189,7 +189,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     // the result does not depend on how the contact fell between steps more than the step allows.
     const State s_start = s;
     const Vec9 a_start = w.a1;
-    const Vec8 r_start = w.r1;
+    const VecAero r_start = w.r1;
     double res = 0.0;
     auto advance = [&](int nsub) {
       const double h = dt / nsub;

@@ -8,6 +8,7 @@ namespace wavecat {
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 using Vec8 = Eigen::Matrix<double, 8, 1>;
+using VecAero = Eigen::Matrix<double, 10, 1>;  ///< foil flow states (State::aero)
 
 enum Body { kHull = 0, kFoil1 = 1, kFoil2 = 2 };
 
@@ -19,8 +20,9 @@ struct State {
   /// approximation of the Wagner function), two per foil pair [foil1 x1, foil1 x2, foil2 x1,
   /// foil2 x2] in CL s, then the dynamic stall model's separation points [foil1 f, foil2 f]
   /// (1 = attached) and lagged angles of attack [foil1 alpha_p, foil2 alpha_p] (rad; hydro/foil.hpp
-  /// SeparationLag).
-  Vec8 aero = (Vec8() << 0, 0, 0, 0, 1, 1, 0, 0).finished();
+  /// SeparationLag), then the vortex-lift model's lagged lift deficits [foil1 y, foil2 y]
+  /// (hydro/foil.hpp VortexLift).
+  VecAero aero = (VecAero() << 0, 0, 0, 0, 1, 1, 0, 0, 0, 0).finished();
 };
 
 /// Quantities reported at one instant (for the time history and the averages).

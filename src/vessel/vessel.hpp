@@ -70,6 +70,9 @@ struct Coefficients {
   /// T_f: time constant of the trailing-edge separation point in semi-chords travelled
   /// (Leishman & Beddoes 1989 give 3 for a NACA 0012), -
   double foil_stall_lag = 3.0;
+  /// Scale of the leading-edge-vortex lift of dynamic stall (hydro/foil.hpp VortexLift): 0 = off
+  /// (the shipped quasi-steady model), 1 = the Leishman-Beddoes-like vortex lift, -
+  double foil_vortex_lift = 0.0;
   double hull_added_mass = 1.0;         ///< multiplier on Lewis-form heave added mass, -
   double hull_radiation_damping = 1.0;  ///< multiplier on 2-D strip radiation damping, -
   double hull_viscous_heave = 0.5;      ///< quadratic heave drag coefficient C_D on the waterline breadth, -

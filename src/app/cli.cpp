@@ -276,6 +276,27 @@ void require_distinct_files(CLI::App* sub) {
         throw std::invalid_argument(on + " " + ov + ": the same file as " + an + "; give the output another name");
 }
 
+/// The error text with control characters and bytes that are not UTF-8 text shown as \xNN, so a
+/// binary file's contents quoted in a message do not reach the terminal raw.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= s.size() && !(c < 0x20 || c == 0x7F);
+    for (int k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok) {
+      out.append(s, i, len);
+      i += len - 1;
+    } else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", c);
+      out += b;
+    }
+  }
+  return out;
+}
+
 int run_cli(int argc, char** argv) {
   CLI::App app{"wavecat: self-propulsion forecasts for a wave-driven catamaran"};
   app.require_subcommand(1);
@@ -317,7 +338,7 @@ int run_cli(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "wavecat: error: " << e.what() << "\n";
+    std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 2;
   }
   try {
@@ -338,10 +359,10 @@ int run_cli(int argc, char** argv) {
     for (const std::string& w : pending_warnings()) std::cerr << w << "\n";
     return rc;
   } catch (const SimulationDiverged& e) {
-    std::cerr << "wavecat: error: " << e.what() << "\n";
+    std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "wavecat: error: " << e.what() << "\n";
+    std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 1;
   }
   return 1;

@@ -25,6 +25,8 @@ void require_regular_file(const std::string& path, const std::string& option) {
   if (std::filesystem::is_regular_file(path, ec)) return;
   if (std::filesystem::is_directory(path, ec))
     throw std::runtime_error(where(path, option) + ": is a directory, not a file");
+  if (std::filesystem::exists(path, ec))  // /dev/null, a FIFO, a socket
+    throw std::runtime_error(where(path, option) + ": not a regular file");
   throw std::runtime_error(where(path, option) + ": file not found");
 }
 

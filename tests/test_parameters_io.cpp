@@ -341,3 +341,45 @@ TEST(AtomicWrite, MissingDirectoryIsNamedInTheError) {
   }
   EXPECT_FALSE(std::filesystem::exists(path));
 }
+
+// Reference: vessel.hpp — the built-in vessel is the bundled Wave Controller
+// (data/vessels/wave-controller.toml), so a partial vessel file fills its gaps with that boat. The
+// session-8 review found the built-in foil2.x at 0.5 m, on top of foil1: the "default" column of
+// `wavecat params` described a vessel that could not be built.
+TEST(ParameterFiles, BuiltInVesselIsTheBundledOneAndCanBeBuilt) {
+  const Vessel builtin;
+  EXPECT_NO_THROW(check_vessel_consistency(builtin));
+  Vessel bundled;
+  Coefficients c;
+  load_parameter_file(default_vessel_path(), false, bundled, c);
+  for (const auto& p : parameter_table()) {
+    if (p.kind != ParamKind::Vessel) continue;
+    EXPECT_NEAR(get_parameter(p, builtin, c), get_parameter(p, bundled, c),
+                1e-12 * std::max(1.0, std::abs(get_parameter(p, bundled, c))))
+        << p.name;
+  }
+}
+
+// Reference: vessel_io.hpp — a parameter file that sets nothing is refused (it would run the
+// built-in values unnoticed), and a partial one reports what it left unset.
+TEST(ParameterFiles, EmptyFileIsRefusedAndPartialFileListsWhatItLeavesUnset) {
+  const std::string dir = testing::TempDir() + "wavecat_pio_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string empty = dir + "/empty.toml", part = dir + "/part.toml";
+  { std::ofstream(empty) << "# nothing\n"; }
+  { std::ofstream(part) << "[coef]\nform_factor = 0.3\n"; }
+  Vessel v;
+  Coefficients c;
+  EXPECT_THROW(load_parameter_file(empty, true, v, c), std::runtime_error);
+  EXPECT_THROW(load_parameter_file(empty, false, v, c), std::runtime_error);
+  std::vector<std::string> unset;
+  load_parameter_file(part, true, v, c, &unset);
+  EXPECT_DOUBLE_EQ(c.form_factor, 0.3);
+  std::size_t n_coef = 0;
+  for (const auto& p : parameter_table()) n_coef += p.kind == ParamKind::Coefficient;
+  EXPECT_EQ(unset.size(), n_coef - 1);
+  EXPECT_EQ(std::count(unset.begin(), unset.end(), "coef.form_factor"), 0);
+  EXPECT_NE(partial_file_warning(part, true, unset).find("sets 1 of the " + std::to_string(n_coef) + " coefficients"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}

@@ -102,7 +102,7 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       // than the foils gave a plausible speed, and a repeated --set kept the last one silently.
       {"--wave-height '' --wavelength 8", "--wave-height: no value given"},
       {ok + "--tow-speed ''", "--tow-speed: no value given"},
-      {ok + "--depth 0.5", "--depth = 0.5 m: must exceed 1.158 m"},
+      {ok + "--depth 0.5", "water depth = 0.5 m: must exceed 1.158 m"},
       {ok + "--set foil1.x=0.5 --set foil1.x=0.6", "--set foil1.x: given twice"},
   };
   for (const Case& c : cases) {
@@ -381,4 +381,57 @@ TEST(Cli, SimulateKilledMidRunLeavesNoTemporaryFile) {
   EXPECT_EQ(WEXITSTATUS(st), 124);  // timeout's status: the run was ended, not finished
   EXPECT_FALSE(fs::exists(out + ".tmp"));
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Reference: the session-8 code review. (1) The .tmp guard must leave an ignored signal ignored:
+// `nohup wavecat simulate ...` has to survive SIGHUP, and a killed run still leaves no .tmp.
+// (2) The default coefficients file is an input too: `simulate --out calibration/coefficients.toml`
+// overwrote the calibration (checked on a copy of the data root, WAVECAT_DATA_DIR). (3) A
+// same-kind update in place (optimise --vessel v --out-vessel v) is allowed, and optimise's
+// up-front check is of the wave only: a baseline too deep for --depth 1.1 m is clipped into
+// bounds that fit (foil depths 0.55-0.6 m), as before.
+TEST(Cli, SignalGuardKeepsIgnoredSignalsIgnored) {
+  const std::string out = temp_path("nohup.csv");
+  fs::remove(out);
+  fs::remove(out + ".tmp");
+  const std::string script =
+      "trap '' HUP; " + quote(WAVECAT_BINARY) +
+      " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " + quote(out) +
+      " >/dev/null 2>&1 & pid=$!; sleep 1; kill -HUP $pid; sleep 0.5; "
+      "if kill -0 $pid 2>/dev/null; then kill -TERM $pid; wait $pid; exit 0; else exit 1; fi";
+  const int st = std::system(("sh -c " + quote(script)).c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 0) << "the run died of an ignored SIGHUP";
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+}
+
+TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {
+  const fs::path root = temp_path("data_root");
+  fs::remove_all(root);
+  fs::create_directories(root / "data/vessels");
+  fs::create_directories(root / "calibration");
+  fs::copy_file(std::string(WAVECAT_SOURCE_ROOT) + "/data/vessels/wave-controller.toml",
+                root / "data/vessels/wave-controller.toml");
+  fs::copy_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/coefficients.toml",
+                root / "calibration/coefficients.toml");
+  const std::string coef = (root / "calibration/coefficients.toml").string();
+  const std::string before = read_file(coef);
+  ::setenv("WAVECAT_DATA_DIR", root.c_str(), 1);  // the copy is the default data root
+  const Result r = wavecat("simulate --wave-height 0.2 --wavelength 8 --duration 5 --out " + quote(coef));
+  ::unsetenv("WAVECAT_DATA_DIR");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("the same file as the default coefficients"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(coef), before);
+
+  const std::string v = temp_path("inplace.toml");
+  fs::copy_file(std::string(WAVECAT_SOURCE_ROOT) + "/data/vessels/wave-controller.toml", v,
+                fs::copy_options::overwrite_existing);
+  const Result o = wavecat("optimise --vary foil1.x=0.4:0.6 --wave-height 0.2 --wavelength 8 --max-evals 3 "
+                           "--duration 60 --vessel " + quote(v) + " --out-vessel " + quote(v));
+  EXPECT_EQ(o.status, 0) << o.err;
+  const Result d = wavecat("optimise --vary foil1.depth=0.55:0.6 --vary foil2.depth=0.55:0.6 --depth 1.1 "
+                           "--wave-height 0.2 --wavelength 8 --max-evals 3 --duration 60");
+  EXPECT_EQ(d.status, 0) << d.err;
+  fs::remove_all(root);
+  fs::remove(v);
 }

@@ -156,8 +156,14 @@ TEST(EnvelopeCli, ForecastSaysWhetherTheSeaStateWasFitted) {
   const CliRun bad = run_wavecat("forecast --coefficients bad.toml --wave-height 0.25 --wavelength 8 --duration 30", d);
   EXPECT_EQ(bad.rc, 1);
   EXPECT_EQ(bad.out, "");
-  EXPECT_EQ(bad.err, "wavecat: error: bad.toml:4:17: [envelope] wave_height_m must be a [min, max] pair of "
-                     "numbers in m with 0 < min <= max\n");
+  // The file sets one coefficient, so the partial-file warning comes first (vessel_io.hpp); the
+  // error is one line after it.
+  const std::string error = "wavecat: error: bad.toml:4:17: [envelope] wave_height_m must be a [min, max] pair of "
+                            "numbers in m with 0 < min <= max\n";
+  ASSERT_GE(bad.err.size(), error.size());
+  EXPECT_EQ(bad.err.substr(bad.err.size() - error.size()), error);
+  EXPECT_EQ(bad.err.rfind("warning: bad.toml sets 1 of the ", 0), 0u) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 2);
 }
 
 TEST(EnvelopeCli, SweepMarksEachRowByItsSeaState) {

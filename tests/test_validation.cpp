@@ -144,7 +144,9 @@ TEST(Validate, BrokenInputsGiveOneLineErrors) {
   write_text(cf, "[coef]\nform_factor = 0.3\n[sigma]\nform_factor = \"small\"\n");
   r = wavecat("validate --coefficients " + quote(cf));
   EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(lines(r.err), 1) << r.err;
+  // The partial [coef] is warned about first (vessel_io.hpp); then the one-line error.
+  EXPECT_EQ(lines(r.err), 2) << r.err;
+  EXPECT_EQ(r.err.rfind("warning: " + cf + " sets 1 of the ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find(cf + ":4:15:"), std::string::npos) << r.err;
   std::remove(cf.c_str());
 

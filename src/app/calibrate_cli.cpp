@@ -97,7 +97,7 @@ int run_calibrate(const CalibrateOptions& o) {
     std::vector<std::string> unset;
     const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
     load_parameter_file(vpath, false, v, start, &unset);
-    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vpath, false, unset));
+    if (!unset.empty()) warn(partial_file_warning(vpath, false, unset));
   }
   if (!o.start_file.empty()) load_parameter_file(o.start_file, true, v, start);
   check_vessel_consistency(v);
@@ -159,12 +159,12 @@ int run_validate(const ValidateOptions& o) {
   std::vector<std::string> unset;
   const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
   load_parameter_file(vpath, false, v, c, &unset);
-  if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vpath, false, unset));
+  if (!unset.empty()) warn(partial_file_warning(vpath, false, unset));
   vo.fit_start = c;  // built-in defaults, as `calibrate` starts
   const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
   if (cf) {
     load_parameter_file(*cf, true, v, c, &unset);
-    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(*cf, true, unset));
+    if (!unset.empty()) warn(partial_file_warning(*cf, true, unset));
     vo.covariance = load_coefficient_covariance(*cf);
   }
   check_vessel_consistency(v);

@@ -49,22 +49,32 @@ void add_run_setting_options(CLI::App* c, std::string& theory, double& depth, do
   c->add_option("--duration", duration, duration_help)->capture_default_str();
 }
 
-std::vector<std::string>& pending_warnings() {
-  static std::vector<std::string> w;
-  return w;
+void warn(const std::string& message) {
+  std::cout.flush();  // after what the command has printed so far
+  std::cerr << message << "\n";
 }
 
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,
                                   std::string* vessel_path, std::string* coef_path) {
   const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
+  // A partial file is warned about before the run (a sweep or calibrate can take long), leaving
+  // out what --set gives anyway.
+  auto not_set = [&](std::vector<std::string> unset) {
+    std::erase_if(unset, [&](const std::string& name) {
+      for (const auto& s : sets)
+        if (s.substr(0, s.find('=')) == name) return true;
+      return false;
+    });
+    return unset;
+  };
   std::vector<std::string> unset;
   load_parameter_file(vp, false, v, c, &unset);
-  if (!unset.empty()) pending_warnings().push_back(partial_file_warning(vp, false, unset));
+  if (const auto u = not_set(unset); !u.empty()) warn(partial_file_warning(vp, false, u));
   const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
   if (cf) {
     load_parameter_file(*cf, true, v, c, &unset);
-    if (!unset.empty()) pending_warnings().push_back(partial_file_warning(*cf, true, unset));
+    if (const auto u = not_set(unset); !u.empty()) warn(partial_file_warning(*cf, true, u));
   }
   const std::string cp = cf ? *cf : "(built-in)";
   // A parameter set twice is a mistake to report, not a silent "last one wins".

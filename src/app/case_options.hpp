@@ -23,10 +23,9 @@ std::optional<std::string> coefficients_file_in_use(const std::string& option);
 /// calibration/coefficients.toml when it exists), then applies the --set assignments. The paths
 /// actually used are returned through the optional out-parameters ("(built-in)" when no
 /// coefficients file was read).
-/// Warnings gathered while a command sets up (e.g. a coefficients file that sets only some
-/// coefficients); run_cli prints them on stderr after the command succeeds, so a failing command
-/// still says one line.
-std::vector<std::string>& pending_warnings();
+/// A warning on stderr ("warning: ..."), e.g. a coefficients file that sets only some
+/// coefficients; printed when found, before the run, and not an error.
+void warn(const std::string& message);
 
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,

@@ -266,13 +266,31 @@ void require_distinct_files(CLI::App* sub) {
     }
     return (o && o->count() > 0 && !o->results().empty()) ? o->results().front() : "";
   };
+  auto has_option = [&](const char* name) {
+    try {
+      return sub->get_option(name) != nullptr;
+    } catch (const CLI::OptionNotFound&) {
+      return false;
+    }
+  };
   for (const char* n : kOutputs)
     if (std::string v = value_of(n); !v.empty()) outs.emplace_back(n, v), all.emplace_back(n, v);
   for (const char* n : kInputs)
     if (std::string v = value_of(n); !v.empty()) all.emplace_back(n, v);
+  // The bundled inputs a command reads when the option is not given.
+  if (has_option("--vessel") && value_of("--vessel").empty())
+    all.emplace_back("the default vessel (--vessel)", default_vessel_path());
+  if (has_option("--coefficients") && value_of("--coefficients").empty())
+    all.emplace_back("the default coefficients (--coefficients)", default_coefficients_path());
+  // Updating a file of the same kind in place is safe (read whole, then written through a
+  // temporary file and renamed): calibrate --start c.toml --out c.toml, optimise --vessel v.toml
+  // --out-vessel v.toml.
+  auto in_place = [](const std::string& out, const std::string& in) {
+    return (out == "--out" && in == "--start") || (out == "--out-vessel" && in == "--vessel");
+  };
   for (const auto& [on, ov] : outs)
     for (const auto& [an, av] : all)
-      if (on != an && same_file(ov, av))
+      if (on != an && !in_place(on, an) && same_file(ov, av))
         throw std::invalid_argument(on + " " + ov + ": the same file as " + an + "; give the output another name");
 }
 
@@ -354,10 +372,7 @@ int run_cli(int argc, char** argv) {
       if (*bal) return run_balance();
       return 1;
     };
-    const int rc = dispatch();
-    std::cout.flush();
-    for (const std::string& w : pending_warnings()) std::cerr << w << "\n";
-    return rc;
+    return dispatch();
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 3;

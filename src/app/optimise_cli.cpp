@@ -196,9 +196,10 @@ int cmd_optimise(const OptimiseOptions& o) {
       throw std::runtime_error("--out-vessel " + o.out_vessel + ": is a directory; give a file name");
   }
 
-  // Each sea state once with the baseline design, before the first evaluation and before any
-  // file is written: a wave above the breaking limit (or water shallower than the foils) is bad
-  // input, not eight designs "scored -100" and a history of failures.
+  // Each sea state once, before the first evaluation and before any file is written: a wave
+  // above the breaking limit is bad input, not eight designs "scored -100" and a history of
+  // failures. (The wave alone: whether a design fits the water depth or the hull is the
+  // optimiser's feasibility question, asked design by design.)
   {
     std::vector<WaveSpec> waves;
     if (spec.sea_states.empty()) waves.push_back(spec.base.wave);
@@ -209,7 +210,7 @@ int cmd_optimise(const OptimiseOptions& o) {
       w.heading = ss.heading;
       waves.push_back(w);
     }
-    for (const WaveSpec& w : waves) (void)build_model(spec.base.vessel, spec.base.coef, w, spec.base.build);
+    for (const WaveSpec& w : waves) (void)RegularWave(w);
   }
 
   std::unique_ptr<CheckedLineWriter> hist;

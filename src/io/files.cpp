@@ -47,7 +47,9 @@ constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 
 extern "C" void remove_temp_and_die(int sig) {
   if (g_temp_armed) ::unlink(g_temp_path);  // async-signal-safe
-  std::signal(sig, SIG_DFL);
+  // Then whatever the signal did before the guard (normally: end the process).
+  for (int i = 0; i < 3; ++i)
+    if (kCleanupSignals[i] == sig) sigaction(sig, &g_previous[i], nullptr);
   std::raise(sig);
 }
 }  // namespace
@@ -60,7 +62,11 @@ TempFileGuard::TempFileGuard(const std::string& path) {
   struct sigaction sa {};
   sa.sa_handler = remove_temp_and_die;
   sigemptyset(&sa.sa_mask);
-  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &sa, &g_previous[i]);
+  for (int i = 0; i < 3; ++i) {
+    sigaction(kCleanupSignals[i], nullptr, &g_previous[i]);
+    // An ignored signal stays ignored (nohup, background jobs of a script): the run goes on.
+    if (g_previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
+  }
 }
 
 TempFileGuard::~TempFileGuard() {

@@ -187,7 +187,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     }
   }
   if (!(wave.depth > reach))
-    throw std::invalid_argument("--depth = " + format_g(wave.depth, 6) + " m: must exceed " +
+    throw std::invalid_argument("water depth = " + format_g(wave.depth, 6) + " m: must exceed " +
                                 format_g(reach, 4) + " m, the deepest reach of " + deepest +
                                 " (" + deepest + ".depth + the chord aft of its hinge)");
   m.heave_natural_omega = std::sqrt(c33 / vertical_mass);

@@ -303,8 +303,8 @@ TEST(Cli, EmptyParameterFilesAreRefusedAndPartialOnesWarned) {
   EXPECT_NE(v.err.find(empty + ": sets no vessel parameters"), std::string::npos) << v.err;
   const Result p = wavecat("forecast --wave-height 0.1 --wavelength 8 --duration 60 --no-band --coefficients " + quote(part));
   EXPECT_EQ(p.status, 0) << p.err;
-  EXPECT_NE(p.err.find("warning: " + part + " sets 1 of the "), std::string::npos) << p.err;
-  EXPECT_NE(p.err.find("keep their built-in defaults"), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("warning: " + part + " does not set "), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("built-in defaults used"), std::string::npos) << p.err;
   for (const std::string& f : {empty, header, part}) std::remove(f.c_str());
 }
 

@@ -162,7 +162,7 @@ TEST(EnvelopeCli, ForecastSaysWhetherTheSeaStateWasFitted) {
                             "numbers in m with 0 < min <= max\n";
   ASSERT_GE(bad.err.size(), error.size());
   EXPECT_EQ(bad.err.substr(bad.err.size() - error.size()), error);
-  EXPECT_EQ(bad.err.rfind("warning: bad.toml sets 1 of the ", 0), 0u) << bad.err;
+  EXPECT_EQ(bad.err.rfind("warning: bad.toml does not set ", 0), 0u) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 2);
 }
 

@@ -146,7 +146,7 @@ TEST(Validate, BrokenInputsGiveOneLineErrors) {
   EXPECT_EQ(r.status, 1);
   // The partial [coef] is warned about first (vessel_io.hpp); then the one-line error.
   EXPECT_EQ(lines(r.err), 2) << r.err;
-  EXPECT_EQ(r.err.rfind("warning: " + cf + " sets 1 of the ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("warning: " + cf + " does not set ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find(cf + ":4:15:"), std::string::npos) << r.err;
   std::remove(cf.c_str());
 

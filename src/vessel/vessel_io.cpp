@@ -73,23 +73,22 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
                                          : ": sets no vessel parameters (a vessel file holds [hull], [foil1] and [foil2]; `wavecat params` lists them)"));
   if (unset) {
     unset->clear();
+    // coef.foil_vortex_lift arrived in session 8 with default 0 (off, the model before it): a
+    // coefficients file written earlier is complete without it.
     for (const auto& p : parameter_table())
-      if (p.kind == want && !seen.count(p.name)) unset->push_back(p.name);
+      if (p.kind == want && !seen.count(p.name) && p.name != "coef.foil_vortex_lift") unset->push_back(p.name);
   }
 }
 
 std::string partial_file_warning(const std::string& path, bool coefficients_file,
                                  const std::vector<std::string>& unset) {
   if (unset.empty()) return "";
-  const ParamKind want = coefficients_file ? ParamKind::Coefficient : ParamKind::Vessel;
-  std::size_t total = 0;
-  for (const auto& p : parameter_table()) total += p.kind == want;
   std::string names;
   for (std::size_t i = 0; i < unset.size() && i < 4; ++i) names += (i ? ", " : "") + unset[i];
   if (unset.size() > 4) names += ", ...";
-  return "warning: " + path + " sets " + std::to_string(total - unset.size()) + " of the " +
-         std::to_string(total) + (coefficients_file ? " coefficients" : " vessel parameters") + "; " +
-         std::to_string(unset.size()) + " (" + names + ") keep their built-in defaults";
+  return "warning: " + path + " does not set " + std::to_string(unset.size()) +
+         (coefficients_file ? " coefficient" : " vessel parameter") + (unset.size() == 1 ? "" : "s") +
+         " (" + names + "): built-in defaults used";
 }
 
 void write_vessel_file(const std::string& path, const Vessel& v, const std::string& header) {

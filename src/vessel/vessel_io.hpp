@@ -26,7 +26,7 @@ std::string default_coefficients_path();  ///< calibration/coefficients.toml
 void load_parameter_file(const std::string& path, bool coefficients_file, Vessel& v, Coefficients& c,
                          std::vector<std::string>* unset = nullptr);
 
-/// "warning: FILE sets N of the M ...: a, b, c, ... keep their built-in defaults" for a partial
+/// "warning: FILE does not set N coefficients (a, b, c, ...): built-in defaults used" for a partial
 /// file (empty string when `unset` is empty); printed by the commands on stderr.
 std::string partial_file_warning(const std::string& path, bool coefficients_file,
                                  const std::vector<std::string>& unset);

@@ -93,12 +93,7 @@ int run_calibrate(const CalibrateOptions& o) {
   const ReferenceSet ref = load_reference_data(o.data_dir.empty() ? default_reference_dir() : o.data_dir);
   Vessel v;
   Coefficients start;  // built-in defaults: the fit does not depend on a previous fit's output
-  {
-    std::vector<std::string> unset;
-    const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
-    load_parameter_file(vpath, false, v, start, &unset);
-    if (!unset.empty()) warn(partial_file_warning(vpath, false, unset));
-  }
+  load_parameter_file_warned(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, start);
   if (!o.start_file.empty()) load_parameter_file(o.start_file, true, v, start);
   check_vessel_consistency(v);
   FitOptions fo;
@@ -156,15 +151,11 @@ int run_validate(const ValidateOptions& o) {
     throw std::invalid_argument("--holdout = " + o.holdout + ": only 'tank' can be held out");
   Vessel v;
   Coefficients c;
-  std::vector<std::string> unset;
-  const std::string vpath = o.vessel_file.empty() ? default_vessel_path() : o.vessel_file;
-  load_parameter_file(vpath, false, v, c, &unset);
-  if (!unset.empty()) warn(partial_file_warning(vpath, false, unset));
+  load_parameter_file_warned(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, c);
   vo.fit_start = c;  // built-in defaults, as `calibrate` starts
   const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
   if (cf) {
-    load_parameter_file(*cf, true, v, c, &unset);
-    if (!unset.empty()) warn(partial_file_warning(*cf, true, unset));
+    load_parameter_file_warned(*cf, true, v, c);
     vo.covariance = load_coefficient_covariance(*cf);
   }
   check_vessel_consistency(v);

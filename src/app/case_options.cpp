@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <map>
+#include <set>
 
 #include <cmath>
 #include <cstdio>
@@ -54,29 +55,17 @@ void warn(const std::string& message) {
   std::cerr << message << "\n";
 }
 
+void load_parameter_file_warned(const std::string& path, bool coefficients_file, Vessel& v,
+                                Coefficients& c, const std::set<std::string>& given) {
+  std::vector<std::string> unset;
+  load_parameter_file(path, coefficients_file, v, c, &unset);
+  std::erase_if(unset, [&](const std::string& name) { return given.count(name) > 0; });
+  if (!unset.empty()) warn(partial_file_warning(path, coefficients_file, unset));
+}
+
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,
                                   std::string* vessel_path, std::string* coef_path) {
-  const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
-  // A partial file is warned about before the run (a sweep or calibrate can take long), leaving
-  // out what --set gives anyway.
-  auto not_set = [&](std::vector<std::string> unset) {
-    std::erase_if(unset, [&](const std::string& name) {
-      for (const auto& s : sets)
-        if (s.substr(0, s.find('=')) == name) return true;
-      return false;
-    });
-    return unset;
-  };
-  std::vector<std::string> unset;
-  load_parameter_file(vp, false, v, c, &unset);
-  if (const auto u = not_set(unset); !u.empty()) warn(partial_file_warning(vp, false, u));
-  const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
-  if (cf) {
-    load_parameter_file(*cf, true, v, c, &unset);
-    if (const auto u = not_set(unset); !u.empty()) warn(partial_file_warning(*cf, true, u));
-  }
-  const std::string cp = cf ? *cf : "(built-in)";
   // A parameter set twice is a mistake to report, not a silent "last one wins".
   std::map<std::string, std::string> given;
   for (const auto& s : sets) {
@@ -84,6 +73,13 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
     if (const auto [it, fresh] = given.emplace(name, s); !fresh)
       throw std::invalid_argument("--set " + name + ": given twice (" + it->second + ", " + s + ")");
   }
+  std::set<std::string> given_names;
+  for (const auto& g : given) given_names.insert(g.first);
+  const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
+  load_parameter_file_warned(vp, false, v, c, given_names);
+  const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
+  if (cf) load_parameter_file_warned(*cf, true, v, c, given_names);
+  const std::string cp = cf ? *cf : "(built-in)";
   for (const auto& s : sets) apply_assignment(s, v, c);
   if (vessel_path) *vessel_path = vp;
   if (coef_path) *coef_path = cp;

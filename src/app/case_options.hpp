@@ -2,6 +2,7 @@
 // Case set-up shared by every command that runs the model (forecast, simulate, sweep, ...): the
 // same files, --set handling and one-line checks, so the commands cannot drift apart.
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ std::optional<std::string> coefficients_file_in_use(const std::string& option);
 /// A warning on stderr ("warning: ..."), e.g. a coefficients file that sets only some
 /// coefficients; printed when found, before the run, and not an error.
 void warn(const std::string& message);
+
+/// load_parameter_file, then a warning (before the run) when the file leaves parameters unset,
+/// not counting those in `given` (set by --set anyway).
+void load_parameter_file_warned(const std::string& path, bool coefficients_file, Vessel& v,
+                                Coefficients& c, const std::set<std::string>& given = {});
 
 void load_vessel_and_coefficients(const std::string& vessel_file, const std::string& coef_file,
                                   const std::vector<std::string>& sets, Vessel& v, Coefficients& c,

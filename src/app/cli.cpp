@@ -258,29 +258,17 @@ void require_distinct_files(CLI::App* sub) {
   static const char* kInputs[] = {"--vessel", "--coefficients", "--sea-states", "--config", "--start", "--thresholds"};
   std::vector<std::pair<std::string, std::string>> outs, all;
   auto value_of = [&](const char* name) -> std::string {
-    CLI::Option* o = nullptr;
-    try {
-      o = sub->get_option(name);
-    } catch (const CLI::OptionNotFound&) {
-      return "";
-    }
+    const CLI::Option* o = sub->get_option_no_throw(name);
     return (o && o->count() > 0 && !o->results().empty()) ? o->results().front() : "";
-  };
-  auto has_option = [&](const char* name) {
-    try {
-      return sub->get_option(name) != nullptr;
-    } catch (const CLI::OptionNotFound&) {
-      return false;
-    }
   };
   for (const char* n : kOutputs)
     if (std::string v = value_of(n); !v.empty()) outs.emplace_back(n, v), all.emplace_back(n, v);
   for (const char* n : kInputs)
     if (std::string v = value_of(n); !v.empty()) all.emplace_back(n, v);
   // The bundled inputs a command reads when the option is not given.
-  if (has_option("--vessel") && value_of("--vessel").empty())
+  if (sub->get_option_no_throw("--vessel") && value_of("--vessel").empty())
     all.emplace_back("the default vessel (--vessel)", default_vessel_path());
-  if (has_option("--coefficients") && value_of("--coefficients").empty())
+  if (sub->get_option_no_throw("--coefficients") && value_of("--coefficients").empty())
     all.emplace_back("the default coefficients (--coefficients)", default_coefficients_path());
   // Updating a file of the same kind in place is safe (read whole, then written through a
   // temporary file and renamed): calibrate --start c.toml --out c.toml, optimise --vessel v.toml

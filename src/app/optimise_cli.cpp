@@ -200,18 +200,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   // above the breaking limit is bad input, not eight designs "scored -100" and a history of
   // failures. (The wave alone: whether a design fits the water depth or the hull is the
   // optimiser's feasibility question, asked design by design.)
-  {
-    std::vector<WaveSpec> waves;
-    if (spec.sea_states.empty()) waves.push_back(spec.base.wave);
-    for (const auto& ss : spec.sea_states) {
-      WaveSpec w = spec.base.wave;
-      w.height = ss.wave_height;
-      w.wavelength = ss.wavelength;
-      w.heading = ss.heading;
-      waves.push_back(w);
-    }
-    for (const WaveSpec& w : waves) (void)RegularWave(w);
-  }
+  for (const WaveSpec& w : objective_waves(spec)) (void)RegularWave(w);
 
   std::unique_ptr<CheckedLineWriter> hist;
   if (!o.history.empty()) {

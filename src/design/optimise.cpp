@@ -18,6 +18,19 @@
 #include "vessel/parameters.hpp"
 
 namespace wavecat {
+
+std::vector<WaveSpec> objective_waves(const OptimiseSpec& spec) {
+  if (spec.objective == ObjectiveKind::MeanSpeed) return {spec.base.wave};
+  std::vector<WaveSpec> waves;
+  for (const auto& ss : spec.sea_states) {
+    WaveSpec w = spec.base.wave;
+    w.height = ss.wave_height;
+    w.wavelength = ss.wavelength;
+    w.heading = ss.heading;
+    waves.push_back(w);
+  }
+  return waves;
+}
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -344,19 +357,7 @@ DesignScore evaluate_design(const OptimiseSpec& spec, const Vessel& v, const Coe
     return s;
   }
 
-  // The sea states (mean-speed: the one regular wave of base).
-  std::vector<WaveSpec> waves;
-  if (spec.objective == ObjectiveKind::MeanSpeed) {
-    waves.push_back(spec.base.wave);
-  } else {
-    for (const auto& ss : spec.sea_states) {
-      WaveSpec w = spec.base.wave;
-      w.height = ss.wave_height;
-      w.wavelength = ss.wavelength;
-      w.heading = ss.heading;
-      waves.push_back(w);
-    }
-  }
+  const std::vector<WaveSpec> waves = objective_waves(spec);
   const std::size_t ns = waves.size();
   std::vector<ForecastResult> res(ns);
   std::vector<std::string> err(ns);

@@ -157,6 +157,10 @@ struct OptimiseResult {
 /// --threads, --sea-states) when the spec cannot be run.
 void validate_optimise_spec(const OptimiseSpec& spec);
 
+/// The regular waves a design is scored in: base.wave for mean-speed, else one per sea state
+/// (base.wave with its height, wavelength and heading), in file order.
+std::vector<WaveSpec> objective_waves(const OptimiseSpec& spec);
+
 /// Validates the spec (validate_optimise_spec), scores the baseline,
 /// then runs NLopt. `on_evaluation` is called after every evaluation, in order (may be empty;
 /// exceptions thrown from it stop the optimisation and propagate).

@@ -525,9 +525,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   add(csv_header(spec));
   const CaseSpec& b = spec.base;
   for (const auto& p : parameter_table()) {
-    // coef.foil_vortex_lift arrived in session 8; off (0) it is the model before it, so it is
-    // left out at 0 and a sweep written before then still resumes (its values are bit-identical).
-    if (p.name == "coef.foil_vortex_lift" && get_parameter(p, b.vessel, b.coef) == 0.0) continue;
+    if (p.later_switch && get_parameter(p, b.vessel, b.coef) == 0.0) continue;  // older sweeps resume
     add(p.name);
     num(get_parameter(p, b.vessel, b.coef));
   }

@@ -7,7 +7,6 @@ namespace wavecat {
 
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Vec4 = Eigen::Matrix<double, 4, 1>;
-using Vec8 = Eigen::Matrix<double, 8, 1>;
 using VecAero = Eigen::Matrix<double, 10, 1>;  ///< foil flow states (State::aero)
 
 enum Body { kHull = 0, kFoil1 = 1, kFoil2 = 2 };

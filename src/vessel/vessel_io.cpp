@@ -73,10 +73,8 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
                                          : ": sets no vessel parameters (a vessel file holds [hull], [foil1] and [foil2]; `wavecat params` lists them)"));
   if (unset) {
     unset->clear();
-    // coef.foil_vortex_lift arrived in session 8 with default 0 (off, the model before it): a
-    // coefficients file written earlier is complete without it.
-    for (const auto& p : parameter_table())
-      if (p.kind == want && !seen.count(p.name) && p.name != "coef.foil_vortex_lift") unset->push_back(p.name);
+    for (const auto& p : parameter_table())  // a file written before a later switch is complete without it
+      if (p.kind == want && !seen.count(p.name) && !p.later_switch) unset->push_back(p.name);
   }
 }
 

@@ -225,9 +225,10 @@ TEST(Cli, NoBandGivesTheSameSpeedWithoutTheSigmaBand) {
   const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_TRUE(ja["velocity_std_mps"].is_null());
   EXPECT_EQ(ja["velocity_mean_mps"].get<double>(), jb["velocity_mean_mps"].get<double>());
-  if (!jb["velocity_std_mps"].is_null()) {
-    EXPECT_GT(jb["velocity_std_mps"].get<double>(), 0.0);
-  }
+  // The shipped coefficients carry a covariance, so the default forecast has its band: 0.0418 m/s
+  // at this cell (calibration/REPORT.md sigmas propagated; measured at d2de896), within 20 %.
+  ASSERT_TRUE(jb["velocity_std_mps"].is_number()) << b.out;
+  EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0418, 0.2 * 0.0418);
 }
 
 // `calibrate --out` into a directory that does not exist fails at once, naming the directory,
@@ -372,13 +373,18 @@ TEST(Cli, SimulateKilledMidRunLeavesNoTemporaryFile) {
   const std::string out = temp_path("killed.csv");
   fs::remove(out);
   fs::remove(out + ".tmp");
-  // 10^6 steps (~10 s of computing) ended by SIGTERM after 1 s.
-  const std::string cmd = "timeout 1 " + quote(WAVECAT_BINARY) +
-                          " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
-                          quote(out) + " >/dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
+  // 10^6 steps (~10 s of computing), ended by SIGTERM once its .tmp file exists (polled, so a
+  // slow machine cannot send the signal before the file and its guard are there; exit 2 if the
+  // file never appears within 30 s). 143 = 128 + SIGTERM: the guard removes the file, then lets
+  // the signal end the process as it would have.
+  const std::string script =
+      quote(WAVECAT_BINARY) + " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
+      quote(out) + " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -e " + quote(out + ".tmp") +
+      " ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; [ -e " + quote(out + ".tmp") +
+      " ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
+  const int st = std::system(("sh -c " + quote(script)).c_str());
   ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 124);  // timeout's status: the run was ended, not finished
+  EXPECT_EQ(WEXITSTATUS(st), 143) << "2: the .tmp file never appeared";
   EXPECT_FALSE(fs::exists(out + ".tmp"));
   EXPECT_FALSE(fs::exists(out));
 }
@@ -397,11 +403,14 @@ TEST(Cli, SignalGuardKeepsIgnoredSignalsIgnored) {
   const std::string script =
       "trap '' HUP; " + quote(WAVECAT_BINARY) +
       " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " + quote(out) +
-      " >/dev/null 2>&1 & pid=$!; sleep 1; kill -HUP $pid; sleep 0.5; "
+      " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -e " + quote(out + ".tmp") +
+      " ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; [ -e " + quote(out + ".tmp") +
+      " ] || { kill -KILL $pid; exit 2; }; kill -HUP $pid; sleep 0.5; "
       "if kill -0 $pid 2>/dev/null; then kill -TERM $pid; wait $pid; exit 0; else exit 1; fi";
   const int st = std::system(("sh -c " + quote(script)).c_str());
   ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 0) << "the run died of an ignored SIGHUP";
+  // 0: alive after SIGHUP; 1: died of it; 2: its .tmp file never appeared (nothing checked).
+  EXPECT_EQ(WEXITSTATUS(st), 0) << "1: the run died of an ignored SIGHUP; 2: no .tmp file";
   EXPECT_FALSE(fs::exists(out + ".tmp"));
 }
 

@@ -1,5 +1,6 @@
 // Unsteady (Wagner/Jones) circulation lag of the foil lift: the state-space form used in
-// src/sim/dynamics.cpp must reproduce Theodorsen's lift deficiency C(k) for harmonic motion.
+// src/sim/dynamics.cpp (WagnerJones::lagged_cl, rate1, rate2 in hydro/foil.hpp, which the
+// integrations below call) must reproduce Theodorsen's lift deficiency C(k) for harmonic motion.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -33,8 +34,8 @@ double simulated_amplitude_ratio(double k) {
   double peak = 0;
   auto rate = [&](double t, double a, double b, double& da, double& db) {
     const double cl = std::sin(omega * t);
-    da = -WagnerJones::b1 * w * a + cl;
-    db = -WagnerJones::b2 * w * b + cl;
+    da = WagnerJones::rate1(cl, a, w);
+    db = WagnerJones::rate2(cl, b, w);
   };
   const double T = 2 * M_PI / omega;
   for (double t = 0; t < 60 * T + 1e-9; t += dt) {
@@ -48,8 +49,7 @@ double simulated_amplitude_ratio(double k) {
     const double tn = t + dt;
     if (tn > 50 * T) {  // after the slow state's transient (1/b1 = 22 semi-chords)
       const double cl = std::sin(omega * tn);
-      const double lag = (1 - WagnerJones::A1 - WagnerJones::A2) * cl +
-                         w * (WagnerJones::A1 * WagnerJones::b1 * x1 + WagnerJones::A2 * WagnerJones::b2 * x2);
+      const double lag = WagnerJones::lagged_cl(cl, x1, x2, w);
       peak = std::max(peak, std::abs(lag));
     }
   }
@@ -80,8 +80,26 @@ TEST(UnsteadyFoilLift, IntegratedStatesReproduceTheLiftDeficiency) {
   EXPECT_LT(std::abs(jones_response(1.0)), 0.6);
 }
 
-// Steady flow: the lagged lift equals the quasi-steady lift (the Wagner function tends to 1).
+// Steady flow: the lagged lift the simulator uses (WagnerJones::lagged_cl, rate1, rate2, as
+// sim/dynamics.cpp calls them) equals the quasi-steady lift once the states have settled (the
+// Wagner function tends to 1). The states are integrated from zero with a constant cl = 0.8
+// for 400 semi-chords (18 time constants of the slow one) by RK4, as the simulator does.
 TEST(UnsteadyFoilLift, SteadyFlowRecoversQuasiSteadyLift) {
+  const double cl = 0.8, w = 2.0 * 0.7 / 0.48;  // 0.7 m/s on the 0.48 m chord
+  double x1 = 0, x2 = 0;
+  const double dt = 0.01;
+  // Wagner at the start: an impulsive start carries half the lift (phi(0) = 1 - A1 - A2 = 0.5).
+  EXPECT_NEAR(WagnerJones::lagged_cl(cl, 0.0, 0.0, w), 0.5 * cl, 1e-12);
+  for (double t = 0; t < 400.0 / w; t += dt) {
+    const double k1a = WagnerJones::rate1(cl, x1, w), k1b = WagnerJones::rate2(cl, x2, w);
+    const double k2a = WagnerJones::rate1(cl, x1 + dt / 2 * k1a, w), k2b = WagnerJones::rate2(cl, x2 + dt / 2 * k1b, w);
+    const double k3a = WagnerJones::rate1(cl, x1 + dt / 2 * k2a, w), k3b = WagnerJones::rate2(cl, x2 + dt / 2 * k2b, w);
+    const double k4a = WagnerJones::rate1(cl, x1 + dt * k3a, w), k4b = WagnerJones::rate2(cl, x2 + dt * k3b, w);
+    x1 += dt / 6 * (k1a + 2 * k2a + 2 * k3a + k4a);
+    x2 += dt / 6 * (k1b + 2 * k2b + 2 * k3b + k4b);
+  }
+  EXPECT_NEAR(WagnerJones::lagged_cl(cl, x1, x2, w), cl, 1e-6 * cl);
+  // The frequency response at k = 0 is the same statement in closed form.
   EXPECT_NEAR(std::abs(jones_response(0.0)), 1.0, 1e-12);
 }
 

@@ -124,11 +124,14 @@ TEST(OptimiseConstraints, AgreeWithCheckVesselConsistency) {
 // variable with forecast() over its whole range [0, 0.5] (step h = 0.01) locates the optimum to
 // h. COBYLA (the default) then searches a bracket of +-5 sweep steps around the sweep's best
 // point, from the baseline 0.15 clipped into it, and must land within h of the sweep's best
-// point with an objective at least that of the sweep's best point minus the largest change
-// between neighbouring sweep points there (the sweep cannot resolve more). The bracket keeps the
-// test about the optimiser's accuracy, not about where a model version puts its peak.
-// Measured (model of de57bd8): sweep best 0.10 (V_C 1.98811 m/s), COBYLA 0.1041 (1.98838 m/s)
-// in 16 evaluations.
+// point with an objective at least the sweep's best minus 0.5 % (the forecast's time-step
+// budget): the optimiser sees the same deterministic function the sweep does, so it must find a
+// point at least as fast as the best the sweep saw. (The hump has a cliff beside its peak, a
+// change of stable state between neighbouring sweep points, so "minus the neighbour change"
+// would allow a 30 % shortfall.) The bracket keeps the test about the optimiser's accuracy,
+// not about where a model version puts its peak.
+// Measured (shipped calibration, d2de896): sweep best 0.24 (V_C 0.86999 m/s, next point down
+// 0.2745 m/s slower), COBYLA 0.24879 (0.87221 m/s) in 17 evaluations.
 TEST(Optimise, FindsTheOneVariableOptimumOfADenseSweep) {
   const double h = 0.01;
   const ParamInfo* p = find_parameter("foil1.pivot");
@@ -158,7 +161,7 @@ TEST(Optimise, FindsTheOneVariableOptimumOfADenseSweep) {
               xs[k], fs_[k], step_change, xs[a], xs[b], r.best_x[0], r.best.objective, r.evaluations,
               r.stop_reason.c_str(), r.baseline.objective);
   EXPECT_NEAR(r.best_x[0], xs[k], h);
-  EXPECT_GE(r.best.objective, fs_[k] - step_change);
+  EXPECT_GE(r.best.objective, fs_[k] * (1.0 - 0.005));
   EXPECT_LE(r.evaluations, spec.max_evals);
   // The history is in evaluation order with a non-decreasing best.
   ASSERT_EQ(static_cast<int>(r.history.size()), r.evaluations);

@@ -65,7 +65,7 @@ std::vector<double> up_crossings(const History& h, double z0) {
 
 // Reference: the static equilibrium is an exact fixed point (build_model solves it to 1e-11 m/s^2
 // residual accelerations), and without waves nothing can excite the boat. Over 60 s a residual
-// acceleration of 1e-11 m/s^2 gives ~1e-8 m; the bounds (1e-3 m/s, 1e-6 m, 1e-6 rad) are far
+// acceleration of 1e-11 m/s^2 gives ~1e-8 m; the bounds (1e-9 m/s, 1e-6 m, 1e-6 rad) are far
 // below any real wave response yet would catch a spurious still-water force (e.g. a Froude-Krylov
 // or hydrostatic term evaluated at the wrong point) or a mis-solved equilibrium.
 TEST(StillWater, RestStateStaysAtRestFor60s) {
@@ -79,8 +79,11 @@ TEST(StillWater, RestStateStaysAtRestFor60s) {
   umean /= static_cast<double>(h.u.size());
   std::cout << "[measured] still water 60 s: mean u = " << umean << " m/s, heave half-range = "
             << half_range(h.z) << " m, pitch half-range = " << half_range(h.theta) << " rad\n";
-  EXPECT_LT(std::abs(umean), 1e-3);
-  EXPECT_LT(std::abs(s.velocity_mean), 1e-3);
+  // Measured ~1e-20 m/s. A spurious mean x-force F on the ~520 kg surge mass would give a mean
+  // speed of F t / 2M over 60 s, i.e. 6e-4 m/s for 0.01 N; 1e-9 m/s catches forces down to
+  // ~2e-8 N, while the equilibrium's allowed residual (1e-11 m/s^2) gives at most 3e-10 m/s.
+  EXPECT_LT(std::abs(umean), 1e-9);
+  EXPECT_LT(std::abs(s.velocity_mean), 1e-9);
   EXPECT_LT(half_range(h.z), 1e-6);
   EXPECT_LT(half_range(h.theta), 1e-6);
   EXPECT_LT(s.heave_amplitude, 1e-6);

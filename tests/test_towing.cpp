@@ -37,6 +37,14 @@ TEST(Towing, StillWaterResistanceIsFrictionPlusWaveMakingAndFoilsFeelSectionDrag
   const wavecat::ForecastResult r = wavecat::forecast(cs);
   // The carriage is a stiff damper (K/M = 30 /s): it lags by R/K, a few mm/s.
   EXPECT_NEAR(r.summary.velocity_mean, V, 0.005 * V);
+  // The two ingredients the hand formula shares with the model, pinned independently: the
+  // ITTC-1957 line C_F = 0.075 / (log10 Re - 2)^2 at round Reynolds numbers (log10 = 6, 7 exactly),
+  // and the wetted surface of the two demihulls, 5.56337 m^2 from a 2000 x 4000-point integral
+  // of the Wigley-family girth (waterline exponent 1.33, parabolic sections, B 0.5 m, T 0.3 m,
+  // L 4 m; computed outside the code), which the model's 24 strips reproduce within 0.1 %.
+  EXPECT_NEAR(wavecat::ittc57_cf(1e6), 0.0046875, 1e-10);
+  EXPECT_NEAR(wavecat::ittc57_cf(1e7), 0.003, 1e-10);
+  EXPECT_NEAR(m.wetted_surface, 5.56337, 0.001 * 5.56337);
   const double rho = m.env.rho;
   const double Vm = r.summary.velocity_mean;
   const double Re = Vm * cs.vessel.hull.length / m.env.nu;

@@ -78,6 +78,14 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   bool all = true;
   for (const auto& c : j["checks"]) all = all && c["pass"].get<bool>();
   EXPECT_EQ(all, pass);
+  // The shipped fit's agreement, as calibration/REPORT.md states it (measured at d2de896: CFD V_C
+  // 10.3 %, tank V_C 10.4 %, T_S 49.7 %, R_hull 31.0 %): pinned to +-1 point, so a change that
+  // makes the shipped model worse (or better, which then belongs in the report) is seen here;
+  // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
+  const struct { const char* name; double err; } fit[] = {
+      {"cfd_velocity", 0.1027}, {"tank_velocity", 0.1044}, {"cfd_thrust", 0.4968}, {"cfd_resistance", 0.3101}};
+  for (const auto& f : fit)
+    EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.
   for (const auto& t : j["tank_validation"]) {
     const double D = t["D"], S = t["S"], E = t["E"], UD = t["U_D"];
@@ -233,16 +241,27 @@ TEST(Validate, VariantsAreComparedSideBySide) {
                            "no empirical added resistance", "no Gerritsma-Beukelman added resistance",
                            "no Michell wave making", "spanwise stall spread 5 deg (low-AR stall)"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
-  // Switching off the fitted empirical added resistance must make the speeds worse: the fit put
-  // it there for a reason (a regression in the variant switch would leave the row unchanged).
-  const auto row = [&](const std::string& name) {
+  // Each row's CFD V_C error (first column after the name), in per cent.
+  const auto cfd_err = [&](const std::string& name) {
     const auto p = r.out.find(name);
-    return p == std::string::npos ? std::string() : r.out.substr(p, r.out.find('\n', p) - p);
+    if (p == std::string::npos) return -1.0;
+    return std::stod(r.out.substr(p + name.size()));
   };
-  EXPECT_NE(row("shipped (quasi-steady lift)").substr(42), row("no empirical added resistance").substr(42));
-  // The stall spread is off in the shipped set; switching it on must change the agreement.
-  EXPECT_NE(row("shipped (quasi-steady lift)").substr(42),
-            row("spanwise stall spread 5 deg (low-AR stall)").substr(42));
+  // The shipped row is the main report's figure (calibration/REPORT.md: 10.3 %).
+  EXPECT_NEAR(cfd_err("shipped (quasi-steady lift)"), 10.3, 1.0);
+  // Switching off either fitted added-resistance term must make the speeds much worse: the fit
+  // put them there for a reason (measured 71.6 % and 87.5 %; a variant switch that silently did
+  // nothing would leave the shipped 10.3 %).
+  EXPECT_GT(cfd_err("no empirical added resistance"), 40.0);
+  EXPECT_GT(cfd_err("no Gerritsma-Beukelman added resistance"), 40.0);
+  // The Michell wave making is ~0.3 N of ~48 N at these speeds: a small change either way.
+  EXPECT_NEAR(cfd_err("no Michell wave making"), 10.3, 1.0);
+  // The unsteady and stall variants, not refitted, as measured at d2de896 (87.8, 65.5, 34.3 %):
+  // pinned to +-3 points, so a change in the Wagner/Jones states, the separation lag or the
+  // stall spread (none of which the shipped set uses) is seen here.
+  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 87.8, 3.0);
+  EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 65.5, 3.0);
+  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 34.3, 3.0);
 }
 
 }  // namespace

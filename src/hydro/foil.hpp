@@ -193,6 +193,14 @@ struct VortexLift {
 /// included); a reduced-order stand-in for unsteady lift, not a dynamic-stall model.
 struct WagnerJones {
   static constexpr double A1 = 0.165, A2 = 0.335, b1 = 0.0455, b2 = 0.3;
+  /// The lagged lift coefficient from the quasi-steady cl and the states x1, x2 (CL s), with
+  /// w = 2U/c, 1/s (U floored by the caller so the lag stays finite at rest).
+  static double lagged_cl(double cl, double x1, double x2, double w) {
+    return (1.0 - A1 - A2) * cl + w * (A1 * b1 * x1 + A2 * b2 * x2);
+  }
+  /// dx1/dt and dx2/dt, CL.
+  static double rate1(double cl, double x1, double w) { return -b1 * w * x1 + cl; }
+  static double rate2(double cl, double x2, double w) { return -b2 * w * x2 + cl; }
 };
 
 }  // namespace wavecat

@@ -256,13 +256,12 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
         using WJ = WagnerJones;
         const double w = 2.0 * std::max(F.speed, 0.05) / fb.chord;
         const double x1 = s.aero[2 * i], x2 = s.aero[2 * i + 1];
-        const double cl_lag = (1.0 - WJ::A1 - WJ::A2) * F.cl + w * (WJ::A1 * WJ::b1 * x1 + WJ::A2 * WJ::b2 * x2);
-        const double dcl = beta * (cl_lag - F.cl);
+        const double dcl = beta * (WJ::lagged_cl(F.cl, x1, x2, w) - F.cl);
         Fcx += dcl * F.lx;
         Fcz += dcl * F.lz;
         if (aero_rate) {
-          (*aero_rate)[2 * i] = -WJ::b1 * w * x1 + F.cl;
-          (*aero_rate)[2 * i + 1] = -WJ::b2 * w * x2 + F.cl;
+          (*aero_rate)[2 * i] = WJ::rate1(F.cl, x1, w);
+          (*aero_rate)[2 * i + 1] = WJ::rate2(F.cl, x2, w);
         }
       }
       const double ds = cf.foil_dynamic_stall;

@@ -1,0 +1,46 @@
+// Regression pins of the shipped model: the bundled vessel with calibration/coefficients.toml, as
+// `wavecat forecast` runs it. Every other test checks a physical law or a published value on a
+// piece of the model; these check the assembled product's answer, so that a change anywhere in
+// the physics (a friction constant 2 % off, a lift lag term dropped) that the piece-wise tests
+// let through still shows here. A deliberate model change must update the calibration and these
+// numbers together (measured at commit d2de896; calibration/REPORT.md lists the same cells).
+#include <gtest/gtest.h>
+
+#include "sim/forecast.hpp"
+#include "vessel/vessel_io.hpp"
+
+namespace {
+
+wavecat::CaseSpec shipped_case(double H, double L) {
+  wavecat::CaseSpec cs;
+  wavecat::load_parameter_file(wavecat::default_vessel_path(), false, cs.vessel, cs.coef);
+  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = H;
+  cs.wave.wavelength = L;
+  return cs;
+}
+
+}  // namespace
+
+// Tolerance 0.5 %: the time-step convergence budget of a forecast (sim/simulator.hpp RunOptions);
+// round-off-level changes moved these cells by < 1e-6 (README, Speed), while a 2 % change of
+// the ITTC friction constant moves 0.25 m / 8 m by 0.5 % (0.8309 -> 0.8266 m/s) and any change
+// of the foil or added-resistance physics by more. The four cells span the calibrated grid:
+// the paper's reference cell, the short-wave and long-wave corners and the slow H = 0.15 m row
+// (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
+TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
+  const struct { double H, L, V, T; } pins[] = {
+      {0.25, 8.0, 0.8308592696, 48.3514},
+      {0.20, 6.0, 0.5220099021, 33.2269},
+      {0.30, 12.0, 0.4309867540, 15.1907},
+      {0.15, 10.0, 0.1913873824, 3.85425},
+  };
+  for (const auto& p : pins) {
+    const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));
+    SCOPED_TRACE("H = " + std::to_string(p.H) + " m, lambda = " + std::to_string(p.L) + " m");
+    EXPECT_TRUE(r.summary.steady);
+    EXPECT_NEAR(r.summary.velocity_mean, p.V, 0.005 * p.V);
+    // Total foil thrust: its steady mean equals R_hull, a second route to the same balance.
+    EXPECT_NEAR(r.summary.thrust_total_mean, p.T, 0.01 * p.T);
+  }
+}

@@ -62,7 +62,7 @@ TEST(Towing, StillWaterResistanceIsFrictionPlusWaveMakingAndFoilsFeelSectionDrag
 // it forward (before the non-circulatory pitch damping was added, the quasi-steady model did:
 // it accelerated itself to 2 m/s). Reference: energy conservation; Theodorsen's C(k) = 1 forces
 // are energy-neutral, drag and hull friction dissipate.
-TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
+TEST(Towing, FreeBoatInStillWaterSlowsDownAndNeverSpeedsUp) {
   for (double ds : {0.0, 1.0}) {
   SCOPED_TRACE(ds > 0 ? "dynamic stall on" : "quasi-steady stall");
   wavecat::CaseSpec cs = towed_case(0.0, 0.0);
@@ -98,13 +98,18 @@ TEST(Towing, FreeBoatInStillWaterCoastsToRest) {
   }
 }
 
-// Waves give the held boat a forward foil thrust (the paper's propulsion mechanism) that grows
-// with wave height; at rest in 0.25 m waves it is tens of newtons.
+// Waves give the boat held at 0.7 m/s a forward foil thrust (the paper's propulsion mechanism)
+// of tens of newtons that grows faster than linearly with wave height: for a linear foil response
+// the thrust goes as H^2 (ratio 2.78 from 0.15 to 0.25 m), stall and the hinge's give saturate
+// it somewhat. Measured with the uncalibrated defaults: 21.4 and 52.8 N (ratio 2.46); the CFD's
+// self-propelled T_S at 0.15 / 0.25 m, 8 m is 35.7 / 66.0 N (Table 9, at lower speeds). A ratio
+// near 1.67 (linear in H) would mean the thrust mechanism had saturated.
 TEST(Towing, FoilThrustIsPositiveInWavesAndGrowsWithHeight) {
   const double t15 = wavecat::forecast(towed_case(0.15, 0.7)).summary.thrust_total_mean;
   const double t25 = wavecat::forecast(towed_case(0.25, 0.7)).summary.thrust_total_mean;
-  EXPECT_GT(t15, 1.0);
-  EXPECT_GT(t25, t15);
+  EXPECT_GT(t15, 10.0);
+  EXPECT_GT(t25, 2.0 * t15);
+  EXPECT_LT(t25, 2.78 * t15);  // not faster than the linear response's H^2
 }
 
 // The drift-force speed factors (Fujii-Takahashi 1 + C_U Fn, STAwave-2's a2(Fn)) are written for

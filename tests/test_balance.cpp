@@ -190,3 +190,21 @@ TEST(Balance, ReleasedFromItsTowedEquilibriumTheBoatKeepsTheForecastSpeedAt025m8
   EXPECT_TRUE(s.steady);
   EXPECT_NEAR(s.velocity_mean, vc, 0.005 * vc);
 }
+
+// Reference: the session-9 user walkthrough. A run too short to settle (20 s: the start-up
+// transient, steady after ~126 s at this cell) is no speed the boat holds: balance says the
+// forecast from rest is not steady and lists no stable free speed from unsettled runs (before,
+// it printed V_C = 0.4435 m/s as "the" stable free speed without a mark).
+TEST(BalanceCli, UnsettledRunsAreNotCountedAsStableSpeeds) {
+  const fs::path d = wavecat_test::scratch("wavecat_balance_short");
+  const auto r = wavecat_test::run_wavecat(
+      "balance --wave-height 0.25 --wavelength 8 --speeds 0.7,0.9 --duration 20 --json", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["forecast_steady"], false);
+  EXPECT_TRUE(j["forecast_velocity_mps"].is_number());
+  EXPECT_TRUE(j["stable_free_speeds_mps"].empty()) << j["stable_free_speeds_mps"].dump();
+  const auto t = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0.7,0.9 --duration 20", d);
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("(not steady: the mean of the last periods"), std::string::npos) << t.out;
+}

@@ -265,12 +265,14 @@ TEST(OptimiseCli, WrittenVesselReproducesTheObjectiveExactly) {
   ASSERT_EQ(static_cast<int>(lines.size()), evaluations + 2);
   EXPECT_EQ(lines[0].rfind("# wavecat optimise: ", 0), 0u);
   EXPECT_NE(lines[0].find("objective=velocity_mean_mps"), std::string::npos);
-  EXPECT_EQ(lines[1], "evaluation,objective,best_objective,feasible,foil1.x,foil2.x");
+  EXPECT_EQ(lines[1], "evaluation,objective,best_objective,feasible,steady,foil1.x,foil2.x");
   double last_best = -1e300;
   for (int i = 0; i < evaluations; ++i) {
     const auto f2 = split(lines[i + 2], ',');
-    ASSERT_EQ(f2.size(), 6u) << lines[i + 2];
+    ASSERT_EQ(f2.size(), 7u) << lines[i + 2];
     EXPECT_EQ(f2[0], std::to_string(i + 1));
+    // steady: 1/0 for a simulated design, empty for one not simulated (infeasible)
+    EXPECT_TRUE(f2[3] == "1" ? (f2[4] == "1" || f2[4] == "0") : f2[4].empty()) << lines[i + 2];
     if (!f2[2].empty()) {
       EXPECT_GE(std::stod(f2[2]), last_best);
       last_best = std::stod(f2[2]);
@@ -389,7 +391,11 @@ TEST(OptimiseCli, DivergingDesignsDoNotAbort) {
   ASSERT_GE(j["failed_evaluations"].get<int>(), 1) << "precondition: some design in the range must diverge";
   EXPECT_GT(j["evaluations"].get<int>(), j["failed_evaluations"].get<int>());
   EXPECT_TRUE(j["objective"].is_number());
-  EXPECT_EQ(j["notes"].size(), static_cast<std::size_t>(j["failed_evaluations"].get<int>()));
+  // One note per failed evaluation, and one more when the best design's 40 s forecast has not
+  // settled (it has not here: a start-up transient, said so rather than passed off as steady).
+  ASSERT_TRUE(j["best_steady"].is_boolean());
+  EXPECT_EQ(j["notes"].size(), static_cast<std::size_t>(j["failed_evaluations"].get<int>()) +
+                                   (j["best_steady"].get<bool>() ? 0u : 1u));
   EXPECT_NE(r.err.find("diverged"), std::string::npos);
   EXPECT_NE(r.err.find("wavecat optimise: note: evaluation"), std::string::npos);
   // Failed rows have an empty objective but are geometrically feasible.
@@ -397,10 +403,11 @@ TEST(OptimiseCli, DivergingDesignsDoNotAbort) {
   int failed_rows = 0;
   for (std::size_t i = 2; i < lines.size(); ++i) {
     const auto f = split(lines[i], ',');
-    ASSERT_EQ(f.size(), 5u);
+    ASSERT_EQ(f.size(), 6u);
     if (f[1].empty()) {
       ++failed_rows;
       EXPECT_EQ(f[3], "1");
+      EXPECT_EQ(f[4], "");  // not simulated to the end: no steady flag
     }
   }
   EXPECT_EQ(failed_rows, j["failed_evaluations"].get<int>());
@@ -454,3 +461,30 @@ TEST(Optimise, EveryAlgorithmRunsWithinItsBudget) {
 }
 
 }  // namespace
+
+// Reference: the session-9 user walkthrough. In short steep waves (0.14 m / 5 m) the fastest
+// layouts COBYLA finds have forecasts that never settle within 240 s (measured: the best,
+// 0.2425 m/s at foil1.x = 0.2 m, is averaged over its last periods). The optimum is still the
+// forecast's number for that design, but the output must say it is not a steady speed: a note
+// (stderr and JSON), best_steady = false, "(NOT steady)" in the text, and the history's steady
+// column 0 at the best evaluation.
+TEST(OptimiseCli, AnUnsettledOptimumIsSaidSo) {
+  const fs::path d = scratch();
+  const std::string args = "optimise --vary foil1.x=0.2:1.5 --vary foil2.x=2.5:3.8 --wave-height 0.14 "
+                           "--wavelength 5 --max-evals 20 --history h.csv";
+  const CliRun r = run_wavecat(args + " --json", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["best_steady"], false) << "precondition: the best design here does not settle";
+  bool noted = false;
+  for (const auto& n : j["notes"]) noted = noted || n.get<std::string>().find("did not reach a steady state") != std::string::npos;
+  EXPECT_TRUE(noted) << j["notes"].dump();
+  EXPECT_NE(r.err.find("note: the best design's forecast did not reach a steady state"), std::string::npos) << r.err;
+  const auto lines = lines_of(slurp(d / "h.csv"));
+  const int best = j["best_evaluation"].get<int>();
+  ASSERT_GT(static_cast<int>(lines.size()), best + 1);
+  EXPECT_EQ(split(lines[best + 1], ',')[4], "0") << lines[best + 1];
+  const CliRun t = run_wavecat(args, d);
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("(NOT steady)"), std::string::npos) << t.out;
+}

@@ -110,9 +110,12 @@ int cmd_balance(const BalanceOptions& o) {
   });
   // Where the run from rest settles (the forecast), for comparison with the equilibria.
   std::optional<double> vc;
+  bool vc_steady = false;
   std::string vc_error;
   try {
-    vc = forecast(cs).summary.velocity_mean;
+    const Summary f = forecast(cs).summary;
+    vc = f.velocity_mean;
+    vc_steady = f.steady;
   } catch (const std::exception& e) {
     vc_error = e.what();
   }
@@ -128,11 +131,13 @@ int cmd_balance(const BalanceOptions& o) {
     for (const auto& e : eq)
       if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;
   }
-  // More than one stable free speed: a release settles away from the forecast from rest.
+  // More than one stable free speed: a release settles away from the forecast from rest. Only
+  // runs that reached a steady state count: the mean of an unsettled run is no speed the boat
+  // holds (a short --duration leaves every run a start-up transient).
   std::vector<double> free_speeds;
-  if (vc) free_speeds.push_back(*vc);
+  if (vc && vc_steady) free_speeds.push_back(*vc);
   for (const auto& r : released)
-    if (r.ok) {
+    if (r.ok && r.summary.steady) {
       const double x = r.summary.velocity_mean;
       bool seen = false;
       for (const double y : free_speeds) seen = seen || std::abs(x - y) <= std::max(0.03 * std::abs(y), 0.01);
@@ -213,6 +218,7 @@ int cmd_balance(const BalanceOptions& o) {
     j["stable_equilibria"] = static_cast<int>(std::count_if(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; }));
     j["forecast_velocity_mps"] = vc ? nlohmann::ordered_json(*vc) : nlohmann::ordered_json(nullptr);
     j["forecast_error"] = vc ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(vc_error);
+    j["forecast_steady"] = vc ? nlohmann::ordered_json(vc_steady) : nlohmann::ordered_json(nullptr);
     j["forecast_at_stable_equilibrium"] = matches ? nlohmann::ordered_json(*matches) : nlohmann::ordered_json(nullptr);
     j["stable_free_speeds_mps"] = free_speeds;
     add_range_json(j, range);
@@ -238,9 +244,15 @@ int cmd_balance(const BalanceOptions& o) {
   }
   std::printf("  net = T_S - R_hull, + pushes the boat forward\n");
   if (eq.empty()) {
-    std::printf("  equilibria: none in %s to %s m/s (the net force keeps one sign%s)\n", format_g(speeds.front(), 6).c_str(),
-                format_g(speeds.back(), 6).c_str(),
-                n_failed ? (" between the " + std::to_string(n_failed) + " failed speeds").c_str() : "");
+    const std::size_t n_run = speeds.size() - static_cast<std::size_t>(n_failed);
+    const std::string failed = n_failed ? "; " + std::to_string(n_failed) + " of " + std::to_string(speeds.size()) +
+                                              " towed runs failed" : "";
+    if (n_run < 2)
+      std::printf("  equilibria: none found in %s to %s m/s (fewer than two towed runs succeeded%s)\n",
+                  format_g(speeds.front(), 6).c_str(), format_g(speeds.back(), 6).c_str(), failed.c_str());
+    else
+      std::printf("  equilibria: none in %s to %s m/s (the net force keeps one sign over the runs that succeeded%s)\n",
+                  format_g(speeds.front(), 6).c_str(), format_g(speeds.back(), 6).c_str(), failed.c_str());
   } else {
     for (std::size_t i = 0; i < eq.size(); ++i) {
       const auto& e = eq[i];
@@ -255,15 +267,17 @@ int cmd_balance(const BalanceOptions& o) {
     }
   }
   if (vc)
-    std::printf("  self-propelled forecast from rest: V_C = %s m/s%s\n", g(*vc, 4).c_str(),
+    std::printf("  self-propelled forecast from rest: V_C = %s m/s%s%s\n", g(*vc, 4).c_str(),
+                vc_steady ? "" : " (not steady: the mean of the last periods; try a longer --duration)",
                 nearest ? (", nearest equilibrium " + g(eq[*nearest].velocity, 3) + " m/s").c_str() : "");
   else
     std::printf("  self-propelled forecast from rest failed: %s\n", vc_error.c_str());
   if (free_speeds.size() > 1) {
     std::string list;
     for (const double x : free_speeds) list += (list.empty() ? "" : ", ") + g(x, 3);
-    std::printf("  note: the free boat has %zu stable speeds here (%s m/s; the first from rest): the start-up\n"
-                "        decides which one it sails at\n", free_speeds.size(), list.c_str());
+    std::printf("  note: the free boat has %zu stable speeds here (%s m/s%s): the start-up\n"
+                "        decides which one it sails at\n", free_speeds.size(), list.c_str(),
+                vc && vc_steady ? "; the first from rest" : "");
   } else if (matches && !*matches) {
     std::printf("  note: the free boat from rest settles away from every stable towed equilibrium: at its\n"
                 "        speed its mean forces differ from the towed runs' (each starts from rest at its speed)\n");

@@ -251,6 +251,17 @@ int cmd_optimise(const OptimiseOptions& o) {
   const OptimiseResult r = optimise(spec, on_eval);
   if (tty) std::fprintf(stderr, "\r\033[K");
   if (hist) hist->close();
+  // An optimum whose forecast never settled is a transient's mean, not a steady speed: say so
+  // (the objective is still what forecast reports for that design, so it is kept).
+  const bool best_steady = r.found && all_steady(r.best);
+  if (r.found && !best_steady) {
+    const std::string n = "the best design's forecast did not reach a steady state within the " +
+                          format_g(spec.base.run.duration, 6) +
+                          " s run: its speed is the mean of the last periods of a speed still changing; "
+                          "check it with `forecast --vessel` or rerun with a longer --duration";
+    notes.push_back(n);
+    std::fprintf(stderr, "wavecat optimise: note: %s\n", n.c_str());
+  }
 
   std::string reproduce;
   if (r.found && !o.out_vessel.empty()) {
@@ -293,6 +304,7 @@ int cmd_optimise(const OptimiseOptions& o) {
     j["baseline_in_bounds"] = r.baseline_in_bounds;
     j["start"] = values_json(spec, r.start_x);
     j["best_evaluation"] = r.found ? nlohmann::ordered_json(r.best_index) : nlohmann::ordered_json(nullptr);
+    j["best_steady"] = r.found ? nlohmann::ordered_json(best_steady) : nlohmann::ordered_json(nullptr);
     j["ok_evaluations"] = r.ok_evaluations;
     j["infeasible_evaluations"] = r.infeasible_evaluations;
     j["failed_evaluations"] = r.failed_evaluations;
@@ -339,12 +351,13 @@ int cmd_optimise(const OptimiseOptions& o) {
       std::printf("  optimum    %s m/s", format_g(r.best.objective, 6).c_str());
       if (base_ok)
         std::printf(" (%+.2f %%)", 100.0 * (r.best.objective - r.baseline.objective) / std::abs(r.baseline.objective));
-      std::printf("  %s\n", values_text(spec, r.best_x).c_str());
+      std::printf("  %s%s\n", values_text(spec, r.best_x).c_str(), best_steady ? "" : "  (NOT steady)");
     } else {
       std::printf("  optimum    none: no evaluation was feasible and simulated\n");
     }
-    std::printf("  evaluations %d (%d ok, %d infeasible, %d failed), best at %d; stopped: %s; %.2f s\n",
-                r.evaluations, r.ok_evaluations, r.infeasible_evaluations, r.failed_evaluations, r.best_index,
+    std::printf("  evaluations %d (%d ok, %d infeasible, %d failed), %s; stopped: %s; %.2f s\n",
+                r.evaluations, r.ok_evaluations, r.infeasible_evaluations, r.failed_evaluations,
+                r.found ? ("best at evaluation " + std::to_string(r.best_index)).c_str() : "none feasible",
                 r.stop_reason.c_str(), r.wall_time_s);
     if (r.found && !o.out_vessel.empty()) std::printf("  best design written to %s\n  reproduce: %s\n", o.out_vessel.c_str(), reproduce.c_str());
     if (!o.history.empty()) std::printf("  history written to %s\n", o.history.c_str());
@@ -391,7 +404,8 @@ CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run) {
       "50 x the fraction of the run it survived, with a note; neither stops the search. The optimum is\n"
       "the best feasible evaluation.\n"
       "History CSV: '# wavecat optimise: ... objective=NAME', then evaluation,objective,best_objective,\n"
-      "feasible,<variables>, one row per evaluation in order (tools/plot draws it).");
+      "feasible,steady,<variables>, one row per evaluation in order (steady: 1 when every forecast of\n"
+      "the design settled, 0 when not, empty when not simulated; tools/plot draws it).");
   c->add_option("--vary", o->vary, "design variable NAME=LO:HI, any parameter of `wavecat params` in its unit (repeatable)")->required();
   o->wave_height_opt = c->add_option("--wave-height", o->wave_height, "regular wave height H, m (mean-speed)");
   o->wavelength_opt = c->add_option("--wavelength", o->wavelength, "wavelength lambda, m (mean-speed)");

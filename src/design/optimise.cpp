@@ -506,8 +506,15 @@ OptimiseResult optimise(const OptimiseSpec& spec, const std::function<void(const
 
 // ---- history ---------------------------------------------------------------------------------
 
+bool all_steady(const DesignScore& s) {
+  if (s.status != EvalStatus::Ok) return false;
+  for (const auto& r : s.results)
+    if (!r.summary.steady) return false;
+  return true;
+}
+
 std::string history_header(const OptimiseSpec& spec) {
-  std::string h = "evaluation,objective,best_objective,feasible";
+  std::string h = "evaluation,objective,best_objective,feasible,steady";
   for (const auto& v : spec.variables) h += "," + v.name;
   return h;
 }
@@ -522,6 +529,10 @@ std::string history_row(const Evaluation& e) {
   s += g17(e.best_objective);
   s += ',';
   s += e.score.status == EvalStatus::Infeasible ? "0" : "1";
+  // steady: 1 when every sea state's forecast settled, 0 when one was averaged over its last
+  // periods unsettled, empty when nothing was simulated to the end (infeasible, failed).
+  s += ',';
+  if (e.score.status == EvalStatus::Ok) s += all_steady(e.score) ? "1" : "0";
   for (const double x : e.x) {
     s += ',';
     s += g17(x);

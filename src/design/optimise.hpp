@@ -120,6 +120,10 @@ struct DesignScore {
 /// std::invalid_argument for values outside a parameter's range.
 void apply_design(const OptimiseSpec& spec, const std::vector<double>& x, Vessel& v, Coefficients& c);
 
+/// True when the score is ok and every sea state's forecast reached a steady state (a run that
+/// did not is averaged over its last periods, a speed still changing).
+bool all_steady(const DesignScore& s);
+
 /// Scores one vessel (never throws for model failures; see the header comment).
 DesignScore evaluate_design(const OptimiseSpec& spec, const Vessel& v, const Coefficients& c);
 

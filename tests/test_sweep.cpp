@@ -252,6 +252,51 @@ TEST(SweepEngine, RowsInCaseOrderForAnyThreadCount) {
   }
 }
 
+// A sweep really killed (SIGTERM once some rows are in the file, as Ctrl-C or `kill` would) says
+// on stderr how many of its cases are in the file and how to go on, and `--resume` then gives
+// the file of an uninterrupted run (wall_time_ms aside). Reference: issue #4 ("--resume after a
+// killed sweep gives the same file as an uninterrupted one"); the notice is from the session-9
+// user walkthrough (the killed sweep used to end silently).
+TEST(SweepCli, KilledSweepSaysWhatItKeptAndResumesToTheSameFile) {
+  const fs::path d = scratch();
+  const std::string sweep = "sweep --vary foil1.stiffness=100:400:50 --wave-height 0.15:0.3:0.05 --wavelength 6,8,10 "
+                            "--duration 120 --threads 1";
+  const CliRun full = run_wavecat(sweep + " --out full.csv", d);
+  ASSERT_EQ(full.rc, 0) << full.err;
+  fs::remove(d / "k.csv");
+  // Poll until at least 5 rows (header + comment + 5 lines) are in the file, then SIGTERM; exit 2
+  // if the file never gets there within 60 s (nothing would be checked).
+  const std::string k = (d / "k.csv").string();
+  const std::string script =
+      "cd '" + d.string() + "' && '" WAVECAT_BINARY "' " + sweep + " --out k.csv >k.out 2>k.err & pid=$!; i=0; "
+      "while [ \"$(grep -vc '^#' '" + k + "' 2>/dev/null || echo 0)\" -lt 6 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
+      "[ $i -lt 1200 ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
+  const int st = std::system(("sh -c '" + [&] {
+    std::string q;
+    for (char c : script) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q;
+  }() + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  const int rc = WEXITSTATUS(st);
+  ASSERT_NE(rc, 2) << "the sweep never wrote 5 rows";
+  if (rc == 0) GTEST_SKIP() << "the sweep finished before the signal (a very fast machine)";
+  EXPECT_EQ(rc, 143);  // 128 + SIGTERM: it died of the signal, after the notice
+  const std::string err = slurp(d / "k.err");
+  const auto rows = lines_of(slurp(d / "k.csv"));
+  std::size_t complete = 0;  // rows after the comment and the header
+  for (std::size_t i = 2; i < rows.size(); ++i) ++complete;
+  const auto p = err.find("wavecat sweep: interrupted after ");
+  ASSERT_NE(p, std::string::npos) << err;
+  const std::size_t said = std::stoul(err.substr(p + 33));
+  // The notice counts the rows flushed in order; a row being written at the signal may be torn.
+  EXPECT_TRUE(said == complete || said + 1 == complete) << err << " rows " << complete;
+  EXPECT_NE(err.find(" of 84 cases; the finished rows are in k.csv: run the same command with --resume"),
+            std::string::npos) << err;
+  const CliRun r = run_wavecat(sweep + " --resume --out k.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(without_wall_time(slurp(d / "k.csv")), without_wall_time(slurp(d / "full.csv")));
+}
+
 // A killed sweep (output torn mid-line after some rows) resumed gives the uninterrupted file.
 TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
   const fs::path d = scratch();

@@ -248,7 +248,16 @@ int cmd_optimise(const OptimiseOptions& o) {
       std::fflush(stderr);
     }
   };
-  const OptimiseResult r = optimise(spec, on_eval);
+  OptimiseResult r;
+  {
+    const InterruptNotice notice("wavecat optimise: interrupted after ", static_cast<std::size_t>(spec.max_evals),
+                                 " evaluations" + (o.history.empty() ? std::string() : "; the history so far is in " + o.history) +
+                                     (o.out_vessel.empty() ? std::string() : "; no --out-vessel written"));
+    r = optimise(spec, [&](const Evaluation& e) {
+      InterruptNotice::progress(static_cast<std::size_t>(e.index));
+      on_eval(e);
+    });
+  }
   if (tty) std::fprintf(stderr, "\r\033[K");
   if (hist) hist->close();
   // An optimum whose forecast never settled is a transient's mean, not a steady speed: say so

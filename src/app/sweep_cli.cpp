@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "design/sweep.hpp"
+#include "io/files.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -240,9 +241,17 @@ int cmd_sweep(const SweepOptions& o) {
   };
   ro.on_progress = [&](std::size_t n, std::size_t) {
     w.flush();  // rows become visible (and resumable) as soon as they are in order
+    InterruptNotice::progress(resumed + n);
     bar.update(n);
   };
-  run_sweep(spec, todo, ro);
+  {
+    // Ctrl-C (or kill) keeps the finished rows; say how many and how to go on.
+    const InterruptNotice notice("wavecat sweep: interrupted after ", cases.size(),
+                                 " cases; the finished rows are in " + o.out +
+                                     ": run the same command with --resume to continue");
+    InterruptNotice::progress(resumed);
+    run_sweep(spec, todo, ro);
+  }
   w.close();
   bar.update(todo.size(), true);
 

@@ -1,5 +1,7 @@
 #include "io/files.hpp"
 
+#include <atomic>
+
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -74,6 +76,67 @@ TempFileGuard::~TempFileGuard() {
   for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_previous[i], nullptr);
   g_temp_armed = 0;
 }
+
+namespace {
+char g_notice_head[512], g_notice_tail[1024];
+std::atomic<std::size_t> g_notice_done{0};
+std::size_t g_notice_total = 0;
+volatile std::sig_atomic_t g_notice_armed = 0;
+struct sigaction g_notice_previous[3];
+
+/// Decimal digits of n into buf (no terminator), returns the length; async-signal-safe.
+std::size_t put_decimal(char* buf, std::size_t n) {
+  char rev[24];
+  std::size_t k = 0;
+  do { rev[k++] = static_cast<char>('0' + n % 10); n /= 10; } while (n && k < sizeof rev);
+  for (std::size_t i = 0; i < k; ++i) buf[i] = rev[k - 1 - i];
+  return k;
+}
+
+extern "C" void notice_and_die(int sig) {
+  if (g_notice_armed) {
+    char line[2048];
+    std::size_t n = 0;
+    auto put = [&](const char* s) { while (*s && n < sizeof line - 32) line[n++] = *s++; };
+    put("\n");  // off a progress bar's line
+    put(g_notice_head);
+    n += put_decimal(line + n, g_notice_done.load(std::memory_order_relaxed));
+    put(" of ");
+    n += put_decimal(line + n, g_notice_total);
+    put(g_notice_tail);
+    put("\n");
+    [[maybe_unused]] const ssize_t w = ::write(2, line, n);  // async-signal-safe
+  }
+  for (int i = 0; i < 3; ++i)
+    if (kCleanupSignals[i] == sig) sigaction(sig, &g_notice_previous[i], nullptr);
+  std::raise(sig);
+}
+}  // namespace
+
+InterruptNotice::InterruptNotice(const std::string& head, std::size_t total, const std::string& tail) {
+  if (g_notice_armed || head.size() >= sizeof g_notice_head || tail.size() >= sizeof g_notice_tail) return;
+  std::memcpy(g_notice_head, head.c_str(), head.size() + 1);
+  std::memcpy(g_notice_tail, tail.c_str(), tail.size() + 1);
+  g_notice_total = total;
+  g_notice_done.store(0);
+  g_notice_armed = 1;
+  owns_ = true;
+  struct sigaction sa {};
+  sa.sa_handler = notice_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) {
+    sigaction(kCleanupSignals[i], nullptr, &g_notice_previous[i]);
+    if (g_notice_previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
+  }
+}
+
+InterruptNotice::~InterruptNotice() {
+  if (!owns_) return;
+  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_notice_previous[i], nullptr);
+  g_notice_armed = 0;
+}
+
+void InterruptNotice::progress(std::size_t done) { g_notice_done.store(done, std::memory_order_relaxed); }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";

@@ -1,6 +1,7 @@
 #pragma once
 // File helpers shared by every reader and writer: TOML parsing with one-line FILE:LINE:COL
 // errors, and atomic writes (temporary file + rename, so no half-written output is left).
+#include <cstddef>
 #include <string>
 #include <toml++/toml.h>
 
@@ -41,6 +42,24 @@ class TempFileGuard {
   ~TempFileGuard();
   TempFileGuard(const TempFileGuard&) = delete;
   TempFileGuard& operator=(const TempFileGuard&) = delete;
+
+ private:
+  bool owns_ = false;
+};
+
+/// While alive, a SIGINT, SIGTERM or SIGHUP first writes one line to stderr,
+///   HEAD <done> of <total> TAIL
+/// (e.g. "wavecat sweep: interrupted after 135 of 1100 cases; ... --resume"), then the process
+/// dies of the signal as it would have. For long runs whose output is kept row by row: the user
+/// learns what is in the file and how to go on. Signals the shell ignores stay ignored. One at a
+/// time; not copyable. `progress` may be called from any thread (async-signal-safe counters).
+class InterruptNotice {
+ public:
+  InterruptNotice(const std::string& head, std::size_t total, const std::string& tail);
+  ~InterruptNotice();
+  InterruptNotice(const InterruptNotice&) = delete;
+  InterruptNotice& operator=(const InterruptNotice&) = delete;
+  static void progress(std::size_t done);
 
  private:
   bool owns_ = false;

@@ -326,6 +326,28 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
     ASSERT_EQ(r.rc, 0) << r.err;
     EXPECT_EQ(without_wall_time(slurp(d / "r.csv")), ref) << "cut at " << cut;
   }
+  // A file written before session 9 (numbers as %.17g: "0.20000000000000001" for 0.2) still
+  // resumes: the fingerprint keeps that format and the case fields are compared as numbers.
+  {
+    std::string legacy = ls[0] + "\n" + ls[1] + "\n";
+    for (std::size_t i = 2; i < 7; ++i) {  // five complete rows, every numeric field as %.17g
+      std::string row;
+      for (const auto& f : split_csv_line(ls[i])) {
+        char* end = nullptr;
+        const double x = std::strtod(f.c_str(), &end);
+        char b[64];
+        std::snprintf(b, sizeof b, "%.17g", x);
+        row += (row.empty() ? "" : ",") + (!f.empty() && *end == '\0' && f.find('.') != std::string::npos ? std::string(b) : f);
+      }
+      legacy += row + "\n";
+    }
+    ASSERT_NE(legacy.find("0.20000000000000001"), std::string::npos) << legacy;
+    std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
+    const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_NE(r.out.find("5 resumed"), std::string::npos) << r.out;
+    EXPECT_EQ(lines_of(slurp(d / "legacy.csv")).size(), ls.size());
+  }
   // Resuming a complete file runs nothing and changes nothing.
   const CliRun again = run_wavecat(sweep + " --resume --out full.csv", d);
   ASSERT_EQ(again.rc, 0);
@@ -454,4 +476,37 @@ TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   const CliRun both = run_wavecat("sweep --sea-states seas.csv --wave-height 0.2 --out s.csv", d);
   EXPECT_NE(both.rc, 0);
   EXPECT_TRUE(one_line(both.err)) << both.err;
+  // The same file as a spreadsheet saves it (UTF-8 byte-order mark, CRLF line ends) and with a
+  // comment after the fields gives the same rows (session-9 walkthrough: the BOM made the header
+  // "not match" and a trailing comment was read as part of the weight).
+  {
+    std::ofstream f(d / "seas2.csv", std::ios::binary);
+    f << "\xEF\xBB\xBFwave_height_m,wavelength_m,heading,weight\r\n0.2,8,head,1 # calm\r\n0.3,8,following,3\r\n";
+  }
+  const CliRun r2 = run_wavecat("sweep --vary foil1.stiffness=150,300 --sea-states seas2.csv --duration 20 --out s2.csv", d);
+  ASSERT_EQ(r2.rc, 0) << r2.err;
+  const auto ls2 = lines_of(slurp(d / "s2.csv"));
+  ASSERT_EQ(ls2.size(), ls.size());
+  for (std::size_t i = 1; i < ls.size(); ++i) {
+    auto a = split_csv_line(ls[i]), b = split_csv_line(ls2[i]);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (cols[k] != "wall_time_ms") EXPECT_EQ(a[k], b[k]) << cols[k];
+  }
+  // A parameter both fixed by --set and varied by --vary is refused (the list would silently win).
+  const CliRun twice = run_wavecat("sweep --vary foil1.stiffness=150,300 --set foil1.stiffness=200 "
+                                   "--wave-height 0.2 --wavelength 8 --out t.csv", d);
+  EXPECT_EQ(twice.rc, 1);
+  EXPECT_TRUE(one_line(twice.err)) << twice.err;
+  EXPECT_NE(twice.err.find("--set foil1.stiffness: also varied by --vary foil1.stiffness"), std::string::npos) << twice.err;
+  EXPECT_FALSE(fs::exists(d / "t.csv"));
+  // optimise over a file with a wave above the breaking limit names the file and its line.
+  {
+    std::ofstream f(d / "steep.csv");
+    f << "wave_height_m,wavelength_m,heading,weight\n0.25,8,head,1\n# next: 5 m in 8 m waves\n5,8,head,1\n";
+  }
+  const CliRun steep = run_wavecat("optimise --vary foil1.x=0.3:0.6 --sea-states steep.csv --max-evals 3", d);
+  EXPECT_EQ(steep.rc, 1);
+  EXPECT_TRUE(one_line(steep.err)) << steep.err;
+  EXPECT_NE(steep.err.find("steep.csv:4: wave.height = 5: must be"), std::string::npos) << steep.err;
 }

@@ -200,7 +200,17 @@ int cmd_optimise(const OptimiseOptions& o) {
   // above the breaking limit is bad input, not eight designs "scored -100" and a history of
   // failures. (The wave alone: whether a design fits the water depth or the hull is the
   // optimiser's feasibility question, asked design by design.)
-  for (const WaveSpec& w : objective_waves(spec)) (void)RegularWave(w);
+  const std::vector<WaveSpec> waves = objective_waves(spec);
+  for (std::size_t k = 0; k < waves.size(); ++k) {
+    try {
+      (void)RegularWave(waves[k]);
+    } catch (const std::invalid_argument& e) {
+      // A sea state from the file: name the file and line, as the file's other errors do.
+      if (spec.objective == ObjectiveKind::WeightedSpeed && k < spec.sea_states.size() && spec.sea_states[k].line > 0)
+        throw std::invalid_argument(o.sea_states + ":" + std::to_string(spec.sea_states[k].line) + ": " + e.what());
+      throw;
+    }
+  }
 
   std::unique_ptr<CheckedLineWriter> hist;
   if (!o.history.empty()) {

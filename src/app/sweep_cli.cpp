@@ -7,6 +7,7 @@
 #include "app/line_writer.hpp"
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -143,6 +144,14 @@ int cmd_sweep(const SweepOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   SweepSpec spec;
   for (const auto& v : o.vary) spec.parameters.push_back(parse_vary(v));
+  // A value both fixed and varied: the --vary list would silently win (optimise, by contrast,
+  // starts from the --set value), so it is refused.
+  for (const auto& a : o.sets) {
+    const std::string name = a.substr(0, a.find('='));
+    for (const auto& p : spec.parameters)
+      if (p.name == name)
+        throw std::invalid_argument("--set " + name + ": also varied by --vary " + name + "; give it in one of the two");
+  }
   if (!o.sea_states.empty()) {
     for (CLI::Option* opt : {o.wave_height_opt, o.wavelength_opt, o.heading_opt})
       if (opt && opt->count() > 0)
@@ -256,16 +265,18 @@ int cmd_sweep(const SweepOptions& o) {
   bar.update(todo.size(), true);
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::printf("wavecat sweep: %zu case%s (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%d thread%s)\n",
-              cases.size(), cases.size() == 1 ? "" : "s", counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, ro.threads,
-              ro.threads == 1 ? "" : "s");
+  // The threads that had work: no more than the cases run (at least one).
+  const std::size_t used = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(ro.threads, 1)), todo.size()));
+  std::printf("wavecat sweep: %zu case%s (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%zu thread%s)\n",
+              cases.size(), cases.size() == 1 ? "" : "s", counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, used,
+              used == 1 ? "" : "s");
 
   if (!spec.sea_states.empty()) {
     const std::size_t ns = spec.sea_states.size();
     double wsum = 0;
     for (const auto& s : spec.sea_states) wsum += s.weight;
-    std::printf("# weighted mean speed per design over %zu sea states (weights normalised to sum 1; "
-                "empty when a sea state of the design failed)\n", ns);
+    std::printf("# weighted mean speed per design over %zu sea state%s (weights normalised to sum 1; "
+                "empty when a sea state of the design failed)\n", ns, ns == 1 ? "" : "s");
     std::string head = "design";
     for (const auto& p : spec.parameters) head += "," + p.name;
     std::printf("%s,weighted_mean_speed_mps,failed_sea_states\n", head.c_str());

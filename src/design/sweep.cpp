@@ -155,8 +155,12 @@ std::vector<SeaState> read_sea_states(const std::string& path) {
   };
   while (std::getline(f, line)) {
     ++lineno;
+    // A UTF-8 byte-order mark (spreadsheets write one) is not part of the header.
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    // '#' starts a comment, on a line of its own or after the fields.
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     const std::string_view t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
+    if (t.empty()) continue;
     const auto parts = split(t, ',');
     if (!header) {
       const char* want[] = {"wave_height_m", "wavelength_m", "heading", "weight"};
@@ -168,6 +172,7 @@ std::vector<SeaState> read_sea_states(const std::string& path) {
     }
     if (parts.size() != 4) fail("expected 4 fields (wave_height_m,wavelength_m,heading,weight), got " + std::to_string(parts.size()));
     SeaState s;
+    s.line = lineno;
     const char* names[] = {"wave_height_m", "wavelength_m", "", "weight"};
     double* dst[] = {&s.wave_height, &s.wavelength, nullptr, &s.weight};
     for (int i : {0, 1, 3}) {
@@ -415,10 +420,21 @@ void run_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases,
 std::string format_value(double x) {
   if (std::isnan(x)) return "";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return format_shortest(x);
+}
+
+namespace {
+/// The fingerprint's number format: %.17g, as every sweep file before session 9 was written with
+/// (format_value became the shortest exact form then; the fingerprint must not change with it, or
+/// older files would no longer --resume).
+std::string fingerprint_value(double x) {
+  if (std::isnan(x)) return "";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
 }
+}  // namespace
 
 std::string csv_quote(std::string_view s) {
   std::string out = "\"";
@@ -482,12 +498,18 @@ std::string csv_header(const SweepSpec& spec) {
   return h;
 }
 
-std::vector<std::string> csv_case_fields(const SweepSpec& spec, const SweepCase& c) {
-  std::vector<std::string> f = {std::to_string(c.index), format_value(c.sea.wave_height),
-                                format_value(c.sea.wavelength), heading_name(c.sea.heading)};
-  if (!spec.sea_states.empty()) f.push_back(format_value(c.sea.weight));
-  for (const double v : c.parameter_values) f.push_back(format_value(v));
+namespace {
+std::vector<std::string> case_fields(const SweepSpec& spec, const SweepCase& c, std::string (*fmt)(double)) {
+  std::vector<std::string> f = {std::to_string(c.index), fmt(c.sea.wave_height), fmt(c.sea.wavelength),
+                                heading_name(c.sea.heading)};
+  if (!spec.sea_states.empty()) f.push_back(fmt(c.sea.weight));
+  for (const double v : c.parameter_values) f.push_back(fmt(v));
   return f;
+}
+}  // namespace
+
+std::vector<std::string> csv_case_fields(const SweepSpec& spec, const SweepCase& c) {
+  return case_fields(spec, c, format_value);
 }
 
 std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome& o) {
@@ -521,7 +543,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
     h ^= 0xff;  // field separator
     h *= 1099511628211ull;
   };
-  auto num = [&](double x) { add(format_value(x)); };
+  auto num = [&](double x) { add(fingerprint_value(x)); };
   add(csv_header(spec));
   const CaseSpec& b = spec.base;
   for (const auto& p : parameter_table()) {
@@ -550,7 +572,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   if (spec.envelope) add(envelope_toml(*spec.envelope));  // decides in_calibration_range
   num(static_cast<double>(cases.size()));
   for (const auto& c : cases)
-    for (const auto& f : csv_case_fields(spec, c)) add(f);
+    for (const auto& f : case_fields(spec, c, fingerprint_value)) add(f);
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -608,11 +630,15 @@ std::vector<bool> completed_cases(const SweepSpec& spec, const std::vector<Sweep
     const unsigned long long idx = std::strtoull(row[0].c_str(), &end, 10);
     if (row[0].empty() || *end != '\0' || idx >= cases.size())
       throw std::runtime_error(where + "case '" + row[0] + "' is not a case of this sweep");
+    // Compared as numbers where both are (files before session 9 wrote %.17g, "0.10000000000000001"
+    // for what is now "0.1": the same double), else as text (the heading).
     const auto expect = csv_case_fields(spec, cases[idx]);
-    for (std::size_t k = 0; k < expect.size(); ++k)
-      if (row[k] != expect[k])
+    for (std::size_t k = 0; k < expect.size(); ++k) {
+      const auto a = parse_number(row[k]), b = parse_number(expect[k]);
+      if (a && b ? *a != *b : row[k] != expect[k])
         throw std::runtime_error(where + "case " + row[0] + " has " + csv_columns(spec)[k] + " = " + row[k] +
                                  ", this sweep has " + expect[k] + " (the value lists differ)");
+    }
     const std::string& st = row[ncols - 2];
     if (st != "ok" && st != "diverged" && st != "invalid")
       throw std::runtime_error(where + "status '" + st + "' is not ok, diverged or invalid");

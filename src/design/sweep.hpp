@@ -41,6 +41,7 @@ struct SeaState {
   double wavelength = 8;    ///< m
   Heading heading = Heading::Head;
   double weight = 1;        ///< as given (not normalised)
+  int line = 0;             ///< its line in the --sea-states file (0: not read from a file)
 };
 
 struct SweepSpec {

@@ -1,12 +1,22 @@
 #include "io/format.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace wavecat {
 
 std::string format_g(double x, int digits) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+
+std::string format_shortest(double x) {
+  char b[64];
+  for (int prec = 15; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, x);
+    if (std::strtod(b, nullptr) == x) break;
+  }
   return b;
 }
 

@@ -7,4 +7,9 @@ namespace wavecat {
 /// printf's %.<digits>g: "0.15", "12", "1e-09"; digits = 17 round-trips a double.
 std::string format_g(double x, int digits = 10);
 
+/// The shortest of %.15g, %.16g, %.17g that reads back (strtod) to exactly x: "0.1", not
+/// "0.10000000000000001", and still every bit of x. For values written to files that are read
+/// again (sweep CSVs, vessel files).
+std::string format_shortest(double x);
+
 }  // namespace wavecat

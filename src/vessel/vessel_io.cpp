@@ -1,5 +1,7 @@
 #include "vessel/vessel_io.hpp"
 
+#include "io/format.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -91,7 +93,6 @@ std::string partial_file_warning(const std::string& path, bool coefficients_file
 
 void write_vessel_file(const std::string& path, const Vessel& v, const std::string& header) {
   std::ostringstream o;
-  o.precision(17);
   std::istringstream hs(header);
   for (std::string line; std::getline(hs, line);) o << "# " << line << "\n";
   Coefficients dummy;
@@ -104,7 +105,7 @@ void write_vessel_file(const std::string& path, const Vessel& v, const std::stri
       o << "\n[" << sec << "]\n";
       current = sec;
     }
-    o << key << " = " << get_parameter(p, v, dummy) << "  # " << p.unit << "\n";
+    o << key << " = " << format_shortest(get_parameter(p, v, dummy)) << "  # " << p.unit << "\n";
   }
   write_file_atomically(path, o.str());
 }

@@ -289,8 +289,11 @@ TEST(VesselConsistency, RejectsFoilBeyondHullFoilHittingKeelAndOverlappingFoils)
 
   v = v0;
   v.foil[1].x = v0.foil[0].x + 0.3;  // swept circles (radius 0.41 m each) overlap
-  EXPECT_NE(error_of<std::invalid_argument>([&] { check_vessel_consistency(v); }).find("foil2.x"),
-            std::string::npos);
+  // Both positions are named (a sweep varying foil1.x was told only about foil2.x), and the
+  // distance needed: 2 x 0.48 m x 0.85 = 0.816 m.
+  const std::string overlap = error_of<std::invalid_argument>([&] { check_vessel_consistency(v); });
+  EXPECT_NE(overlap.find("foil1.x = 0.5 m and foil2.x = 0.8 m"), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("more than 0.816 m apart"), std::string::npos) << overlap;
 }
 
 // Reference: parse_number's contract (parameters.hpp): a strict parse of the whole string as one

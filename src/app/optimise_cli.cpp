@@ -378,7 +378,18 @@ int cmd_optimise(const OptimiseOptions& o) {
                 r.evaluations, r.ok_evaluations, r.infeasible_evaluations, r.failed_evaluations,
                 r.found ? ("best at evaluation " + std::to_string(r.best_index)).c_str() : "none feasible",
                 r.stop_reason.c_str(), r.wall_time_s);
-    if (r.found && !o.out_vessel.empty()) std::printf("  best design written to %s\n  reproduce: %s\n", o.out_vessel.c_str(), reproduce.c_str());
+    if (r.found && !o.out_vessel.empty()) {
+      // A varied model coefficient is not a vessel parameter: the file cannot carry it.
+      std::string coefs;
+      for (const auto& v : spec.variables)
+        if (const ParamInfo* p = find_parameter(v.name); p && p->kind == ParamKind::Coefficient)
+          coefs += (coefs.empty() ? "" : ", ") + v.name;
+      std::printf("  best design written to %s%s\n  reproduce: %s\n", o.out_vessel.c_str(),
+                  coefs.empty() ? ""
+                                : (" (vessel parameters only: " + coefs +
+                                   " is a model coefficient, given by --set as in the reproduce line)").c_str(),
+                  reproduce.c_str());
+    }
     if (!o.history.empty()) std::printf("  history written to %s\n", o.history.c_str());
     if (in_range)
       std::printf("  calibration range %s\n", *in_range ? ("inside (" + range_note + ")").c_str()

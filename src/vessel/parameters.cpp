@@ -171,8 +171,9 @@ void check_vessel_consistency(const Vessel& v) {
   const double r1 = v.foil[1].chord * std::max(v.foil[1].pivot, 1.0 - v.foil[1].pivot);
   const double dx = v.foil[1].x - v.foil[0].x, dz = v.foil[1].depth - v.foil[0].depth;
   if (std::hypot(dx, dz) <= r0 + r1)
-    fail("foil2.x = " + fmt(v.foil[1].x) + ": foil pairs overlap over their swing; need |foil2 - foil1| > " +
-         fmt(r0 + r1) + " m between hinges");
+    fail("foil1.x = " + fmt(v.foil[0].x) + " m and foil2.x = " + fmt(v.foil[1].x) +
+         " m: foil pairs overlap over their swing; the hinges must be more than " + fmt(r0 + r1) +
+         " m apart (their swept radii)");
 }
 
 }  // namespace wavecat

@@ -225,6 +225,19 @@ def balance_csv(path):
     write(path, "\n".join(lines) + "\n")
 
 
+def sweep_design_csv(path):
+    """Two varied parameters (foil positions) at one sea state: a design map over them."""
+    lines = ["# wavecat sweep: --vary foil1.x=0.2,0.5,0.8 --vary foil2.x=3.2,3.5 --wave-height 0.25 "
+             "--wavelength 8 --heading head",
+             "case,wave_height_m,wavelength_m,heading,foil1.x,foil2.x," + SWEEP_RESULTS]
+    k = 0
+    for a in (0.2, 0.5, 0.8):
+        for b in (3.2, 3.5):
+            lines.append(sweep_row(k, 0.25, 8, "head", [a, b], 0.9 - 0.3 * a + 0.1 * (b - 3.2)))
+            k += 1
+    write(path, "\n".join(lines) + "\n")
+
+
 def main():
     if not os.path.isfile(PLOT):
         print("FAIL  %s not found" % PLOT)
@@ -251,6 +264,10 @@ def main():
         p = os.path.join(d, "sweep_param_many.csv")
         sweep_param_many_csv(p)
         expect_pngs(p, d, ["param_foil1.x", "speed_map_foil1.x=0.4"])
+
+        p = os.path.join(d, "sweep_design.csv")
+        sweep_design_csv(p)
+        expect_pngs(p, d, ["design_foil1.x_foil2.x"])
 
         p = os.path.join(d, "opt2.csv")
         optimise_csv(p, ["foil1.x", "foil2.x"])

@@ -84,7 +84,11 @@ TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
   ASSERT_EQ(pts.size(), 3u);
   for (const auto& p : pts) ASSERT_TRUE(p.ok) << p.message;
   EXPECT_NEAR(pts[0].net_force(), 0.0, 1e-9);
-  EXPECT_LT(pts[1].net_force(), -1.0);
+  // Hand value at 0.25 m/s: ITTC-1957 friction 1/2 rho S V^2 C_F (1 + k) = 2.60 N (Re = 8.40e5,
+  // C_F = 0.004870, S = 5.563 m^2, shipped 1 + k = 3.0) plus the level foils' section drag,
+  // 2 x 1/2 rho V^2 (1.056 m^2) c_d(0) = 0.53 N (c_d(0) = 0.0079, Sheldahl & Klimas 1981): 3.14 N;
+  // within 3 % (the carriage lags the set speed by a few mm/s).
+  EXPECT_NEAR(pts[1].net_force(), -3.14, 0.03 * 3.14);
   EXPECT_LT(pts[2].net_force(), 3.0 * pts[1].net_force());  // ~V^2: four times at twice the speed
   std::vector<double> v, f;
   for (const auto& p : pts) { v.push_back(p.tow_speed); f.push_back(p.net_force()); }

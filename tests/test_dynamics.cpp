@@ -275,8 +275,8 @@ TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHal
   EXPECT_GT(v01, 0.5);  // the boat sails
   EXPECT_LT(rel, 0.005);
 
-  // And the forecast's own answer, when both runs reach the steady state within 240 s (they do
-  // at the time of writing; if steady detection changes, the fixed window above still holds).
+  // And the forecast's own answer: both runs must reach the steady state within 240 s (they do,
+  // measured; a change of the steady detection that breaks this is a regression) and agree.
   auto steady_forecast = [](double dt) {
     CaseSpec cs = default_case(0.25, 8.0);
     cs.run.dt = dt;

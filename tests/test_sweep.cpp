@@ -348,6 +348,15 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
     EXPECT_NE(r.out.find("5 resumed"), std::string::npos) << r.out;
     EXPECT_EQ(lines_of(slurp(d / "legacy.csv")).size(), ls.size());
   }
+  // Rows missing from the middle (a file edited by hand): resumed, the file is back in case
+  // order, the same as the uninterrupted one.
+  {
+    std::string gap = ls[0] + "\n" + ls[1] + "\n" + ls[2] + "\n" + ls[3] + "\n" + ls[6] + "\n" + ls[7] + "\n";
+    std::ofstream(d / "gap.csv", std::ios::binary) << gap;
+    const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out gap.csv", d);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_EQ(without_wall_time(slurp(d / "gap.csv")), ref);
+  }
   // Resuming a complete file runs nothing and changes nothing.
   const CliRun again = run_wavecat(sweep + " --resume --out full.csv", d);
   ASSERT_EQ(again.rc, 0);

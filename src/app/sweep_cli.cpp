@@ -228,6 +228,13 @@ int cmd_sweep(const SweepOptions& o) {
     if (!speed.empty() && st == "ok" && vcol < row.size()) speed[idx] = parse_number(row[vcol]).value_or(NAN);
   }
 
+  // Kept rows that are not the cases 0, 1, 2, ... in order (a file edited by hand, rows cut
+  // from the middle): the new rows go after them, so the file is put back in case order at the
+  // end. An interrupted sweep leaves an in-order prefix and needs none of this.
+  bool kept_in_order = true;
+  for (std::size_t r = 0; r < existing.rows.size() && kept_in_order; ++r)
+    kept_in_order = existing.rows[r][0] == std::to_string(r);
+
   std::vector<SweepCase> todo;
   todo.reserve(cases.size() - resumed);
   for (const auto& c : cases)
@@ -262,6 +269,19 @@ int cmd_sweep(const SweepOptions& o) {
     run_sweep(spec, todo, ro);
   }
   w.close();
+  if (!kept_in_order) {
+    std::ifstream in(o.out, std::ios::binary);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    if (lines.size() >= 2) {
+      auto index = [](const std::string& l) { return std::strtoull(l.c_str(), nullptr, 10); };
+      std::stable_sort(lines.begin() + 2, lines.end(),
+                       [&](const std::string& a, const std::string& b) { return index(a) < index(b); });
+      std::string text;
+      for (const auto& l : lines) text += l + "\n";
+      write_file_atomically(o.out, text);
+    }
+  }
   bar.update(todo.size(), true);
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

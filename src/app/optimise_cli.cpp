@@ -25,6 +25,7 @@
 #include "design/optimise.hpp"
 #include "design/sweep.hpp"
 #include "io/files.hpp"
+#include "io/format.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -54,15 +55,8 @@ struct OptimiseOptions {
   CLI::Option *wave_height_opt = nullptr, *wavelength_opt = nullptr, *heading_opt = nullptr;
 };
 
-/// Shortest text that reads back to exactly x (%.15g .. %.17g).
-std::string g17(double x) {
-  char b[64];
-  for (int prec = 15; prec <= 17; ++prec) {
-    std::snprintf(b, sizeof b, "%.*g", prec, x);
-    if (std::strtod(b, nullptr) == x) break;
-  }
-  return b;
-}
+/// Shortest text that reads back to exactly x (io/format.hpp).
+std::string g17(double x) { return format_shortest(x); }
 
 nlohmann::ordered_json values_json(const OptimiseSpec& spec, const std::vector<double>& x) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();

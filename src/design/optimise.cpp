@@ -1,5 +1,7 @@
 #include "design/optimise.hpp"
 
+#include "io/format.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -41,16 +43,8 @@ std::string g10(double x) {
   return b;
 }
 
-/// Shortest text that reads back to exactly x (%.15g .. %.17g); NaN as an empty field.
-std::string g17(double x) {
-  if (std::isnan(x)) return "";
-  char b[64];
-  for (int prec = 15; prec <= 17; ++prec) {
-    std::snprintf(b, sizeof b, "%.*g", prec, x);
-    if (std::strtod(b, nullptr) == x) break;
-  }
-  return b;
-}
+/// Shortest text that reads back to exactly x (io/format.hpp); NaN as an empty field.
+std::string g17(double x) { return std::isnan(x) ? std::string() : format_shortest(x); }
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

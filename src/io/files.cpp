@@ -47,12 +47,32 @@ volatile std::sig_atomic_t g_temp_armed = 0;
 struct sigaction g_previous[3];
 constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 
+/// Installs `handler` for the three signals, saving the previous actions; an ignored signal
+/// stays ignored (nohup, background jobs of a script): the run goes on.
+void install_handlers(void (*handler)(int), struct sigaction previous[3]) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) {
+    sigaction(kCleanupSignals[i], nullptr, &previous[i]);
+    if (previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
+  }
+}
+
+void restore_handlers(const struct sigaction previous[3]) {
+  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &previous[i], nullptr);
+}
+
+/// In a handler: whatever the signal did before it was installed (normally: end the process).
+void die_as_before(int sig, const struct sigaction previous[3]) {
+  for (int i = 0; i < 3; ++i)
+    if (kCleanupSignals[i] == sig) sigaction(sig, &previous[i], nullptr);
+  std::raise(sig);
+}
+
 extern "C" void remove_temp_and_die(int sig) {
   if (g_temp_armed) ::unlink(g_temp_path);  // async-signal-safe
-  // Then whatever the signal did before the guard (normally: end the process).
-  for (int i = 0; i < 3; ++i)
-    if (kCleanupSignals[i] == sig) sigaction(sig, &g_previous[i], nullptr);
-  std::raise(sig);
+  die_as_before(sig, g_previous);
 }
 }  // namespace
 
@@ -61,19 +81,12 @@ TempFileGuard::TempFileGuard(const std::string& path) {
   std::memcpy(g_temp_path, path.c_str(), path.size() + 1);
   g_temp_armed = 1;
   owns_ = true;
-  struct sigaction sa {};
-  sa.sa_handler = remove_temp_and_die;
-  sigemptyset(&sa.sa_mask);
-  for (int i = 0; i < 3; ++i) {
-    sigaction(kCleanupSignals[i], nullptr, &g_previous[i]);
-    // An ignored signal stays ignored (nohup, background jobs of a script): the run goes on.
-    if (g_previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
-  }
+  install_handlers(remove_temp_and_die, g_previous);
 }
 
 TempFileGuard::~TempFileGuard() {
   if (!owns_) return;
-  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_previous[i], nullptr);
+  restore_handlers(g_previous);
   g_temp_armed = 0;
 }
 
@@ -107,9 +120,7 @@ extern "C" void notice_and_die(int sig) {
     put("\n");
     [[maybe_unused]] const ssize_t w = ::write(2, line, n);  // async-signal-safe
   }
-  for (int i = 0; i < 3; ++i)
-    if (kCleanupSignals[i] == sig) sigaction(sig, &g_notice_previous[i], nullptr);
-  std::raise(sig);
+  die_as_before(sig, g_notice_previous);
 }
 }  // namespace
 
@@ -121,18 +132,12 @@ InterruptNotice::InterruptNotice(const std::string& head, std::size_t total, con
   g_notice_done.store(0);
   g_notice_armed = 1;
   owns_ = true;
-  struct sigaction sa {};
-  sa.sa_handler = notice_and_die;
-  sigemptyset(&sa.sa_mask);
-  for (int i = 0; i < 3; ++i) {
-    sigaction(kCleanupSignals[i], nullptr, &g_notice_previous[i]);
-    if (g_notice_previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
-  }
+  install_handlers(notice_and_die, g_notice_previous);
 }
 
 InterruptNotice::~InterruptNotice() {
   if (!owns_) return;
-  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_notice_previous[i], nullptr);
+  restore_handlers(g_notice_previous);
   g_notice_armed = 0;
 }
 

@@ -263,19 +263,33 @@ TEST(SweepCli, KilledSweepSaysWhatItKeptAndResumesToTheSameFile) {
                             "--duration 120 --threads 1";
   const CliRun full = run_wavecat(sweep + " --out full.csv", d);
   ASSERT_EQ(full.rc, 0) << full.err;
-  fs::remove(d / "k.csv");
-  // Poll until at least 5 rows (header + comment + 5 lines) are in the file, then SIGTERM; exit 2
-  // if the file never gets there within 60 s (nothing would be checked).
-  const std::string k = (d / "k.csv").string();
-  const std::string script =
-      "cd '" + d.string() + "' && '" WAVECAT_BINARY "' " + sweep + " --out k.csv >k.out 2>k.err & pid=$!; i=0; "
-      "while [ \"$(grep -vc '^#' '" + k + "' 2>/dev/null || echo 0)\" -lt 6 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
-      "[ $i -lt 1200 ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
-  const int st = std::system(("sh -c '" + [&] {
+  // Starts the sweep into `out` with stderr sent to `err_redirect`, polls until at least 5 rows
+  // (the comment, the header and 5 lines) are in the file, then SIGTERM; exit 2 if the file
+  // never gets there within 60 s (nothing would be checked).
+  auto killed_run = [&](const std::string& out, const std::string& err_redirect) {
+    fs::remove(d / out);
+    const std::string k = (d / out).string();
+    const std::string script =
+        "cd '" + d.string() + "' && '" WAVECAT_BINARY "' " + sweep + " --out " + out + " >k.out " + err_redirect +
+        " & pid=$!; i=0; "
+        "while [ \"$(grep -v '^#' '" + k + "' 2>/dev/null | wc -l)\" -lt 6 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
+        "[ $i -lt 1200 ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
     std::string q;
     for (char c : script) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q;
-  }() + "'").c_str());
+    return std::system(("sh -c '" + q + "'").c_str());
+  };
+  // With stderr closed (`2>&-`) the notice must not land in the CSV (the file would take
+  // descriptor 2; main() holds 0-2 on /dev/null), and the file still resumes.
+  {
+    const int st = killed_run("c.csv", "2>&-");
+    ASSERT_TRUE(WIFEXITED(st));
+    ASSERT_NE(WEXITSTATUS(st), 2);
+    EXPECT_EQ(slurp(d / "c.csv").find("interrupted"), std::string::npos);
+    const CliRun r = run_wavecat(sweep + " --resume --out c.csv", d);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    EXPECT_EQ(without_wall_time(slurp(d / "c.csv")), without_wall_time(slurp(d / "full.csv")));
+  }
+  const int st = killed_run("k.csv", "2>k.err");
   ASSERT_TRUE(WIFEXITED(st));
   const int rc = WEXITSTATUS(st);
   ASSERT_NE(rc, 2) << "the sweep never wrote 5 rows";
@@ -285,11 +299,14 @@ TEST(SweepCli, KilledSweepSaysWhatItKeptAndResumesToTheSameFile) {
   const auto rows = lines_of(slurp(d / "k.csv"));
   std::size_t complete = 0;  // rows after the comment and the header
   for (std::size_t i = 2; i < rows.size(); ++i) ++complete;
-  const auto p = err.find("wavecat sweep: interrupted after ");
+  const std::string lead = "wavecat sweep: interrupted after at least ";
+  const auto p = err.find(lead);
   ASSERT_NE(p, std::string::npos) << err;
-  const std::size_t said = std::stoul(err.substr(p + 33));
-  // The notice counts the rows flushed in order; a row being written at the signal may be torn.
-  EXPECT_TRUE(said == complete || said + 1 == complete) << err << " rows " << complete;
+  const std::size_t said = std::stoul(err.substr(p + lead.size()));
+  // The notice counts the rows flushed in order; more may be in the file (stdio flushes a full
+  // buffer itself), the last possibly torn, never fewer.
+  EXPECT_LE(said, complete) << err << " rows " << complete;
+  EXPECT_GE(said, 5u) << err;
   EXPECT_NE(err.find(" of 84 cases; the finished rows are in k.csv: run the same command with --resume"),
             std::string::npos) << err;
   const CliRun r = run_wavecat(sweep + " --resume --out k.csv", d);
@@ -342,6 +359,11 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       legacy += row + "\n";
     }
     ASSERT_NE(legacy.find("0.20000000000000001"), std::string::npos) << legacy;
+    // The fingerprint a d2de896 build (session 8, %.17g everywhere) wrote for this very sweep
+    // with the bundled vessel and calibration: the session-9 number format must not change it
+    // (a regenerated calibration changes it legitimately; then take the new value from a build
+    // of the commit before the format change).
+    EXPECT_NE(ls[0].find("[fingerprint 477216f347f0d78a]"), std::string::npos) << ls[0];
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);
     ASSERT_EQ(r.rc, 0) << r.err;

@@ -126,7 +126,7 @@ int cmd_balance(const BalanceOptions& o) {
   // Whether the free boat settles at a stable towed equilibrium (within 3 % of it, or 0.01 m/s).
   std::optional<bool> matches;
   const bool any_stable = std::any_of(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; });
-  if (vc && any_stable) {
+  if (vc && vc_steady && any_stable) {  // an unsettled run is not "away from" anything
     matches = false;
     for (const auto& e : eq)
       if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;

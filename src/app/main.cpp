@@ -11,6 +11,22 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "app/commands.hpp"
 
-int main(int argc, char** argv) { return wavecat::app::run_cli(argc, argv); }
+int main(int argc, char** argv) {
+  // Started with stdin, stdout or stderr closed (`2>&-`), the first file the program opens would
+  // take that descriptor, and a message meant for stderr would land in an output file: hold the
+  // three on /dev/null instead.
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) == -1) {
+      const int n = ::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+      if (n >= 0 && n != fd) {
+        ::dup2(n, fd);
+        ::close(n);
+      }
+    }
+  return wavecat::app::run_cli(argc, argv);
+}

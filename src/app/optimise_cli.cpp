@@ -258,8 +258,8 @@ int cmd_optimise(const OptimiseOptions& o) {
                                  " evaluations" + (o.history.empty() ? std::string() : "; the history so far is in " + o.history) +
                                      (o.out_vessel.empty() ? std::string() : "; no --out-vessel written"));
     r = optimise(spec, [&](const Evaluation& e) {
+      on_eval(e);  // the history row first: the notice never counts a row not yet written
       InterruptNotice::progress(static_cast<std::size_t>(e.index));
-      on_eval(e);
     });
   }
   if (tty) std::fprintf(stderr, "\r\033[K");

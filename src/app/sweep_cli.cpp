@@ -262,7 +262,9 @@ int cmd_sweep(const SweepOptions& o) {
   };
   {
     // Ctrl-C (or kill) keeps the finished rows; say how many and how to go on.
-    const InterruptNotice notice("wavecat sweep: interrupted after ", cases.size(),
+    // "At least": rows written since the last in-order flush may be in the file too (stdio
+    // flushes a full buffer on its own), the last of them possibly torn; --resume sorts it out.
+    const InterruptNotice notice("wavecat sweep: interrupted after at least ", cases.size(),
                                  " cases; the finished rows are in " + o.out +
                                      ": run the same command with --resume to continue");
     InterruptNotice::progress(resumed);

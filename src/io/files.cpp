@@ -41,61 +41,23 @@ toml::table parse_toml_file(const std::string& path) {
   }
 }
 
+// ---- cleanup on SIGINT / SIGTERM / SIGHUP
+// One handler serves both TempFileGuard and InterruptNotice: it is installed when the first of
+// them arms and the saved dispositions are put back when the last disarms, so the two may be
+// alive together and end in any order (each saving and restoring "its" previous action, as
+// before, could restore the other's handler as the default and loop on the signal).
 namespace {
+constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+struct sigaction g_saved[3];
+int g_users = 0;  // armed guards + notices (changed outside handlers only)
+
 char g_temp_path[4096];
 volatile std::sig_atomic_t g_temp_armed = 0;
-struct sigaction g_previous[3];
-constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 
-/// Installs `handler` for the three signals, saving the previous actions; an ignored signal
-/// stays ignored (nohup, background jobs of a script): the run goes on.
-void install_handlers(void (*handler)(int), struct sigaction previous[3]) {
-  struct sigaction sa {};
-  sa.sa_handler = handler;
-  sigemptyset(&sa.sa_mask);
-  for (int i = 0; i < 3; ++i) {
-    sigaction(kCleanupSignals[i], nullptr, &previous[i]);
-    if (previous[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
-  }
-}
-
-void restore_handlers(const struct sigaction previous[3]) {
-  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &previous[i], nullptr);
-}
-
-/// In a handler: whatever the signal did before it was installed (normally: end the process).
-void die_as_before(int sig, const struct sigaction previous[3]) {
-  for (int i = 0; i < 3; ++i)
-    if (kCleanupSignals[i] == sig) sigaction(sig, &previous[i], nullptr);
-  std::raise(sig);
-}
-
-extern "C" void remove_temp_and_die(int sig) {
-  if (g_temp_armed) ::unlink(g_temp_path);  // async-signal-safe
-  die_as_before(sig, g_previous);
-}
-}  // namespace
-
-TempFileGuard::TempFileGuard(const std::string& path) {
-  if (g_temp_armed || path.size() >= sizeof g_temp_path) return;  // one at a time
-  std::memcpy(g_temp_path, path.c_str(), path.size() + 1);
-  g_temp_armed = 1;
-  owns_ = true;
-  install_handlers(remove_temp_and_die, g_previous);
-}
-
-TempFileGuard::~TempFileGuard() {
-  if (!owns_) return;
-  restore_handlers(g_previous);
-  g_temp_armed = 0;
-}
-
-namespace {
 char g_notice_head[512], g_notice_tail[1024];
 std::atomic<std::size_t> g_notice_done{0};
 std::size_t g_notice_total = 0;
 volatile std::sig_atomic_t g_notice_armed = 0;
-struct sigaction g_notice_previous[3];
 
 /// Decimal digits of n into buf (no terminator), returns the length; async-signal-safe.
 std::size_t put_decimal(char* buf, std::size_t n) {
@@ -106,7 +68,8 @@ std::size_t put_decimal(char* buf, std::size_t n) {
   return k;
 }
 
-extern "C" void notice_and_die(int sig) {
+extern "C" void cleanup_and_die(int sig) {
+  if (g_temp_armed) ::unlink(g_temp_path);  // async-signal-safe
   if (g_notice_armed) {
     char line[2048];
     std::size_t n = 0;
@@ -120,9 +83,45 @@ extern "C" void notice_and_die(int sig) {
     put("\n");
     [[maybe_unused]] const ssize_t w = ::write(2, line, n);  // async-signal-safe
   }
-  die_as_before(sig, g_notice_previous);
+  // Then whatever the signal did before (normally: end the process).
+  for (int i = 0; i < 3; ++i)
+    if (kCleanupSignals[i] == sig) sigaction(sig, &g_saved[i], nullptr);
+  std::raise(sig);
+}
+
+/// First user: save the dispositions and install the handler; an ignored signal stays ignored
+/// (nohup, background jobs of a script): the run goes on.
+void acquire_handler() {
+  if (g_users++ > 0) return;
+  struct sigaction sa {};
+  sa.sa_handler = cleanup_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (int i = 0; i < 3; ++i) {
+    sigaction(kCleanupSignals[i], nullptr, &g_saved[i]);
+    if (g_saved[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
+  }
+}
+
+/// Last user gone: the saved dispositions back.
+void release_handler() {
+  if (--g_users > 0) return;
+  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_saved[i], nullptr);
 }
 }  // namespace
+
+TempFileGuard::TempFileGuard(const std::string& path) {
+  if (g_temp_armed || path.size() >= sizeof g_temp_path) return;  // one at a time
+  std::memcpy(g_temp_path, path.c_str(), path.size() + 1);
+  g_temp_armed = 1;
+  owns_ = true;
+  acquire_handler();
+}
+
+TempFileGuard::~TempFileGuard() {
+  if (!owns_) return;
+  g_temp_armed = 0;
+  release_handler();
+}
 
 InterruptNotice::InterruptNotice(const std::string& head, std::size_t total, const std::string& tail) {
   if (g_notice_armed || head.size() >= sizeof g_notice_head || tail.size() >= sizeof g_notice_tail) return;
@@ -132,13 +131,13 @@ InterruptNotice::InterruptNotice(const std::string& head, std::size_t total, con
   g_notice_done.store(0);
   g_notice_armed = 1;
   owns_ = true;
-  install_handlers(notice_and_die, g_notice_previous);
+  acquire_handler();
 }
 
 InterruptNotice::~InterruptNotice() {
   if (!owns_) return;
-  restore_handlers(g_notice_previous);
   g_notice_armed = 0;
+  release_handler();
 }
 
 void InterruptNotice::progress(std::size_t done) { g_notice_done.store(done, std::memory_order_relaxed); }

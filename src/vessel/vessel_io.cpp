@@ -2,6 +2,8 @@
 
 #include "io/format.hpp"
 
+#include <cmath>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -105,7 +107,10 @@ void write_vessel_file(const std::string& path, const Vessel& v, const std::stri
       o << "\n[" << sec << "]\n";
       current = sec;
     }
-    o << key << " = " << format_shortest(get_parameter(p, v, dummy)) << "  # " << p.unit << "\n";
+    const double x = get_parameter(p, v, dummy);
+    // -0 would be TOML's integer -0, read back as +0: written as a float to keep its sign bit.
+    o << key << " = " << (x == 0.0 && std::signbit(x) ? std::string("-0.0") : format_shortest(x)) << "  # "
+      << p.unit << "\n";
   }
   write_file_atomically(path, o.str());
 }

@@ -238,6 +238,22 @@ def sweep_design_csv(path):
     write(path, "\n".join(lines) + "\n")
 
 
+def sweep_seastates_design_csv(path):
+    """A --sea-states sweep (three scattered sea states with weights) over two foil positions:
+    a design map per sea state plus the weighted mean, and no sparse (H, lambda) maps."""
+    lines = ["# wavecat sweep: --vary foil1.x=0.3,0.5 --vary foil2.x=3.3,3.6 --sea-states ss.csv",
+             "case,wave_height_m,wavelength_m,heading,weight,foil1.x,foil2.x," + SWEEP_RESULTS]
+    k = 0
+    for a in (0.3, 0.5):
+        for b in (3.3, 3.6):
+            for h, lam, w in ((0.2, 8, 1), (0.25, 6, 2), (0.3, 10, 1)):
+                cells = sweep_row(k, h, lam, "head", [a, b], 0.5 + h - 0.2 * a + 0.1 * b).split(",")
+                cells.insert(4, "%g" % w)  # the weight column after the heading
+                lines.append(",".join(cells))
+                k += 1
+    write(path, "\n".join(lines) + "\n")
+
+
 def main():
     if not os.path.isfile(PLOT):
         print("FAIL  %s not found" % PLOT)
@@ -268,6 +284,12 @@ def main():
         p = os.path.join(d, "sweep_design.csv")
         sweep_design_csv(p)
         expect_pngs(p, d, ["design_foil1.x_foil2.x"])
+
+        p = os.path.join(d, "sweep_seas_design.csv")
+        sweep_seastates_design_csv(p)
+        expect_pngs(p, d, ["design_foil1.x_foil2.x_weighted_mean", "design_foil1.x_foil2.x_H0.25_L6_head"])
+        made = [f for f in os.listdir(d) if f.startswith("sweep_seas_design_speed_map")]
+        check(not made, "sea-states sweep: no sparse (H, lambda) maps (got %s)" % made)
 
         p = os.path.join(d, "opt2.csv")
         optimise_csv(p, ["foil1.x", "foil2.x"])

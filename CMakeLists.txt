@@ -36,6 +36,12 @@ target_compile_definitions(wavecat_core PUBLIC WAVECAT_SOURCE_ROOT="${WAVECAT_SO
 # GCC's note that such vectors are passed differently without AVX concerns no real call.
 target_compile_options(wavecat_core PRIVATE -Wall -Wextra -fno-math-errno -ffp-contract=off
                        -Wno-psabi)
+# Hot loops and functions on cache-line boundaries: without it the forecast's speed moved by
+# ~10 % with unrelated edits elsewhere in the library (BM_Forecast 5.2 -> 5.8 ms in session 9
+# for bit-identical work, back to 5.2-5.3 ms with these). Layout only: results bit-identical.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(wavecat_core PRIVATE -falign-functions=64 -falign-loops=32)
+endif()
 target_link_libraries(wavecat_core PUBLIC Eigen3::Eigen Ceres::ceres NLopt::nlopt
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)
 

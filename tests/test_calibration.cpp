@@ -124,6 +124,43 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
   EXPECT_DOUBLE_EQ(r.correlation(0, 0), 1.0);
   EXPECT_DOUBLE_EQ(r.correlation(0, 1), r.correlation(1, 0));
   EXPECT_LE(std::abs(r.correlation(0, 1)), 1.0);
+  // The sigmas and the correlation against an independent linearisation: the 9 residuals
+  // (relative error / 0.05 of V_C, T_S, R_hull in the 3 cells) differentiated by central
+  // differences of evaluate_cell at the fitted point, Sigma = (J^T J)^-1 (noise-free data: the
+  // residual-spread scale is 1). Ceres' Covariance and this differ only by the difference
+  // steps: within 1 % on sigma, 0.01 on the correlation (measured: equal to 5 digits).
+  {
+    auto residuals = [&](double ff, double fd) {
+      Coefficients c = r.coef;
+      c.form_factor = ff;
+      c.foil_drag = fd;
+      std::vector<double> out;
+      for (std::size_t i = 0; i < kCells.size(); ++i) {
+        const CellOutput o = evaluate_cell(v, c, kCells[i].first, kCells[i].second, short_runs());
+        out.push_back((o.velocity / *ref.cfd_velocity[i].value - 1.0) / 0.05);
+        out.push_back((o.thrust / *ref.cfd_thrust[i].value - 1.0) / 0.05);
+        out.push_back((o.resistance / *ref.cfd_resistance[i].value - 1.0) / 0.05);
+      }
+      return out;
+    };
+    const double x0 = r.coef.form_factor, x1 = r.coef.foil_drag, h0 = 1e-3 * x0, h1 = 1e-3 * x1;
+    const auto a0 = residuals(x0 + h0, x1), b0 = residuals(x0 - h0, x1);
+    const auto a1 = residuals(x0, x1 + h1), b1 = residuals(x0, x1 - h1);
+    double jtj00 = 0, jtj01 = 0, jtj11 = 0;
+    for (std::size_t k = 0; k < a0.size(); ++k) {
+      const double j0 = (a0[k] - b0[k]) / (2 * h0), j1 = (a1[k] - b1[k]) / (2 * h1);
+      jtj00 += j0 * j0;
+      jtj01 += j0 * j1;
+      jtj11 += j1 * j1;
+    }
+    const double det = jtj00 * jtj11 - jtj01 * jtj01;
+    const double s0 = std::sqrt(jtj11 / det), s1 = std::sqrt(jtj00 / det), rho = -jtj01 / det / (s0 * s1);
+    std::printf("[ measured ] sigma form_factor %.5g (independent %.5g), foil_drag %.5g (%.5g), corr %.4f (%.4f)\n",
+                r.parameters[0].sigma, s0, r.parameters[1].sigma, s1, r.correlation(0, 1), rho);
+    EXPECT_NEAR(r.parameters[0].sigma, s0, 0.01 * s0);
+    EXPECT_NEAR(r.parameters[1].sigma, s1, 0.01 * s1);
+    EXPECT_NEAR(r.correlation(0, 1), rho, 0.01);
+  }
 
   // Same data and options with one thread: bit-identical coefficients.
   fo.threads = 1;

@@ -13,6 +13,7 @@
 #include "design/balance.hpp"
 #include "design/sweep.hpp"
 #include "support/cli_test_support.hpp"
+#include "support/shipped_case.hpp"
 #include "vessel/vessel_io.hpp"
 
 namespace fs = std::filesystem;
@@ -20,14 +21,7 @@ using namespace wavecat;
 
 namespace {
 
-CaseSpec shipped_case(double H, double L) {
-  CaseSpec cs;
-  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
-  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = H;
-  cs.wave.wavelength = L;
-  return cs;
-}
+using wavecat_test::shipped_case;
 
 }  // namespace
 

@@ -6,21 +6,9 @@
 // numbers together (measured at commit d2de896; calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
-#include "sim/forecast.hpp"
-#include "vessel/vessel_io.hpp"
+#include "support/shipped_case.hpp"
 
-namespace {
-
-wavecat::CaseSpec shipped_case(double H, double L) {
-  wavecat::CaseSpec cs;
-  wavecat::load_parameter_file(wavecat::default_vessel_path(), false, cs.vessel, cs.coef);
-  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = H;
-  cs.wave.wavelength = L;
-  return cs;
-}
-
-}  // namespace
+using wavecat_test::shipped_case;
 
 // Tolerance 0.5 %: the time-step convergence budget of a forecast (sim/simulator.hpp RunOptions);
 // round-off-level changes moved these cells by < 1e-6 (README, Speed), while a 2 % change of

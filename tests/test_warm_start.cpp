@@ -7,21 +7,13 @@
 
 #include <cmath>
 
-#include "sim/forecast.hpp"
-#include "vessel/vessel_io.hpp"
+#include "support/shipped_case.hpp"
 
 namespace {
 
-wavecat::CaseSpec grid_case(double H, double L) {
-  wavecat::CaseSpec cs;
-  wavecat::load_parameter_file(wavecat::default_vessel_path(), false, cs.vessel, cs.coef);
-  // The shipped calibration: what `forecast` uses by default, and the set with the most
-  // branch structure (two stable speeds in some cells).
-  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = H;
-  cs.wave.wavelength = L;
-  return cs;
-}
+// The shipped calibration: what `forecast` uses by default, and the set with the most branch
+// structure (two stable speeds in some cells).
+wavecat::CaseSpec grid_case(double H, double L) { return wavecat_test::shipped_case(H, L); }
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "calibration/calibration.hpp"
 #include "calibration/reference_data.hpp"
 #include "calibration/uncertainty.hpp"
+#include "calibration/validation.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -217,6 +218,35 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
 // [model] values are applied to the model the fit runs: a twin experiment whose data were made
 // with a non-default viscous heave damping is fitted back only when that value is held fixed, and
 // the written coefficients carry it.
+// Leave-one-out (`validate --cross-validate`, issue #3) on twin data: started off the truth
+// (the defaults form factor 0.20, foil drag 1.00 against 0.30, 1.05), every refit without one
+// cell moves the coefficients and, the data being noise-free, predicts the left-out cell's V_C
+// within 1 %; the report says that every refit moved. (With the shipped fit the refits start at
+// its optimum and mostly find no descent: the report then says so, and that its mean is a lower
+// bound on the out-of-sample error.)
+TEST(Calibration, CrossValidationOnTwinDataPredictsTheLeftOutCell) {
+  const Vessel v = bundled_vessel();
+  Coefficients truth;
+  truth.form_factor = 0.30;
+  truth.foil_drag = 1.05;
+  const ReferenceSet ref = synthetic(v, truth, short_runs());
+  ValidationOptions o;
+  o.eval = short_runs();
+  o.threads = 2;
+  o.cross_validate = true;
+  o.forecast_consistency = false;
+  o.config = twin_config();
+  const ValidationReport r = validate(v, Coefficients{}, ref, o);
+  ASSERT_EQ(r.cross_validation.size(), kCells.size());
+  for (const auto& row : r.cross_validation) {
+    ASSERT_TRUE(row.ok) << row.error;
+    EXPECT_TRUE(row.refit_moved) << row.wave_height << " m / " << row.wavelength << " m";
+    EXPECT_LT(std::abs(row.relative_error), 0.01) << row.wave_height << " m / " << row.wavelength << " m";
+  }
+  const std::string text = format_validation(r);
+  EXPECT_NE(text.find("refits that moved the coefficients: 3 of 3\n"), std::string::npos) << text;
+}
+
 TEST(Calibration, ModelTableValuesAreHeldDuringTheFit) {
   const Vessel v = bundled_vessel();
   Coefficients truth;

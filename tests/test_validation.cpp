@@ -264,5 +264,30 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 34.3, 3.0);
 }
 
+// Reference: found while writing the session-9 cross-validation test. A --data directory
+// without some cell of the paper's 4 x 4 grid (here 0.30 m / 12 m removed from Tables 9-11)
+// crashed validate (segfault in the trend checks, which looked every grid cell up); the checks
+// that need a missing cell are now skipped and said to be, and the rest runs.
+TEST(Validate, ATrimmedDataDirectorySkipsTheTrendsItCannotJudge) {
+  const fs::path dir = temp_path("trimmed_data");
+  fs::remove_all(dir);
+  fs::copy(std::string(WAVECAT_SOURCE_ROOT) + "/data/reference", dir, fs::copy_options::recursive);
+  for (const char* f : {"cfd_velocity.csv", "cfd_thrust.csv", "cfd_resistance.csv"}) {
+    std::ifstream in(dir / f);
+    std::string text, line;
+    while (std::getline(in, line))
+      if (line.rfind("0.30,12,", 0) != 0) text += line + "\n";
+    in.close();
+    std::ofstream(dir / f, std::ios::trunc) << text;
+  }
+  const Result r = wavecat("validate --threads 2 --data " + quote(dir.string()));
+  EXPECT_EQ(r.status, 1) << r.err;  // the accuracy targets still fail, as with the full data
+  // V_C and T_S and R_hull rising with H at 12 m, and V_C falling to 12 m at 0.30 m: 4 checks.
+  EXPECT_NE(r.out.find("(4 trend checks skipped: a cell of the paper's 4 x 4 grid it needs is not in the reference data)"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("V_C rises with H at lambda = 6 m"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 

@@ -236,6 +236,7 @@ int run_validate(const ValidateOptions& o) {
                                       {"validated_cfd", t.validated_cfd}});
     j["trends"] = nlohmann::ordered_json::array();
     for (const auto& t : r.trends) j["trends"].push_back({{"name", t.name}, {"pass", t.pass}, {"values", t.detail}});
+    j["trends_skipped"] = r.trends_skipped;
     if (r.holdout) j["holdout_tank"] = ds_json(*r.holdout);
     if (!r.cross_validation.empty()) {
       nlohmann::ordered_json cv = nlohmann::ordered_json::array();
@@ -243,7 +244,7 @@ int run_validate(const ValidateOptions& o) {
         cv.push_back({{"wave_height_m", c2.wave_height}, {"wavelength_m", c2.wavelength},
                       {"reference", c2.reference}, {"predicted", c2.ok ? num_or_null(c2.predicted) : nullptr},
                       {"rel_error", c2.ok ? num_or_null(c2.relative_error) : nullptr},
-                      {"error", c2.error}});
+                      {"refit_moved", c2.refit_moved}, {"error", c2.error}});
       j["cross_validation"]["rows"] = cv;
       j["cross_validation"]["mean_abs_rel_error"] = num_or_null(r.cross_validation_mean_abs.value_or(std::nan("")));
       j["cross_validation"]["max_abs_rel_error"] = num_or_null(r.cross_validation_max_abs.value_or(std::nan("")));

@@ -225,7 +225,16 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
   auto T = [&](double H, double L) { return find_cell(cells, H, L)->thrust; };
   auto R = [&](double H, double L) { return find_cell(cells, H, L)->resistance; };
   const double Hs[] = {0.15, 0.20, 0.25, 0.30}, Ls[] = {6, 8, 10, 12};
+  auto have = [&](std::initializer_list<std::pair<double, double>> need) {
+    for (const auto& [H, L] : need)
+      if (!find_cell(cells, H, L)) return false;
+    return true;
+  };
   auto rising = [&](const char* what, const std::function<double(double, double)>& f, double L) {
+    if (!have({{Hs[0], L}, {Hs[1], L}, {Hs[2], L}, {Hs[3], L}})) {
+      ++rep.trends_skipped;
+      return;
+    }
     TrendCheck tc;
     char b[128];
     std::snprintf(b, sizeof b, "%s rises with H at lambda = %g m", what, L);
@@ -239,6 +248,10 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
   };
   for (double L : Ls) rising("V_C", V, L);
   for (double H : {0.20, 0.25, 0.30}) {
+    if (!have({{H, 8.0}, {H, 10.0}, {H, 12.0}})) {
+      ++rep.trends_skipped;
+      continue;
+    }
     TrendCheck tc;
     char b[128];
     std::snprintf(b, sizeof b, "V_C falls from lambda = 8 to 12 m at H = %.2f m", H);
@@ -304,6 +317,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
       try {
         // Start from the validated coefficients: the refit only has to move by the cell's pull.
         FitResult fr = calibrate(v, c, ref, cfg, fo);
+        for (const auto& fp : fr.parameters) row.refit_moved = row.refit_moved || fp.value != fp.start;
         for (const auto& cc : fr.cells)
           if (same(cc.wave_height, row.wave_height) && same(cc.wavelength, row.wavelength)) row.predicted = cc.velocity;
         row.relative_error = (row.predicted - row.reference) / row.reference;
@@ -395,6 +409,9 @@ std::string format_validation(const ValidationReport& r) {
   }
   o << "\nTrends (model)\n";
   for (const auto& t : r.trends) o << "  [" << (t.pass ? "ok  " : "FAIL") << "] " << t.name << ": " << t.detail << "\n";
+  if (r.trends_skipped)
+    o << "  (" << r.trends_skipped << " trend check" << (r.trends_skipped == 1 ? "" : "s")
+      << " skipped: a cell of the paper's 4 x 4 grid it needs is not in the reference data)\n";
   if (r.holdout) {
     o << "\nHold-out: fitted on CFD only (" << r.holdout_fit->termination << ", "
       << r.holdout_fit->iterations << " iterations), tank predicted\n";
@@ -409,6 +426,21 @@ std::string format_validation(const ValidationReport& r) {
     }
     if (r.cross_validation_mean_abs) {
       std::snprintf(b, sizeof b, "  mean abs error %.1f %%, max %.1f %%\n", 100 * *r.cross_validation_mean_abs, 100 * *r.cross_validation_max_abs);
+      o << b;
+      // Say how much of it is a real out-of-sample test: a refit that found no descent from the
+      // validated coefficients predicts its left-out cell with the full fit.
+      int ok = 0, moved = 0;
+      for (const auto& c : r.cross_validation)
+        if (c.ok) {
+          ++ok;
+          moved += c.refit_moved;
+        }
+      std::snprintf(b, sizeof b,
+                    "  refits that moved the coefficients: %d of %d%s\n", moved, ok,
+                    moved < ok ? "; the others found no descent step from the validated values, so their"
+                                 " prediction is the in-sample value and this mean is a lower bound on the"
+                                 " out-of-sample error"
+                               : "");
       o << b;
     }
   }

@@ -79,6 +79,10 @@ struct CrossValidationRow {
   double reference = 0, predicted = 0, relative_error = 0;
   bool ok = true;
   std::string error;
+  /// The refit without the cell moved some coefficient from the validated values. When it did
+  /// not (Levenberg-Marquardt found no descent step on the rough cost surface, the usual case
+  /// with the shipped fit), the "prediction" is the in-sample value.
+  bool refit_moved = false;
 };
 
 /// One CFD cell as `forecast` reports it (warm start, steady-state detection) next to the fixed
@@ -128,6 +132,9 @@ struct ValidationReport {
   std::vector<TankValidationRow> tank;
   double U_SN_cfd_relative = 0;          ///< CFD numerical uncertainty / S used for all tank points
   std::vector<TrendCheck> trends;
+  /// Trend checks left out because a cell they need is not in the reference data (a trimmed
+  /// --data directory): a trend cannot be judged on cells that were not run.
+  int trends_skipped = 0;
   std::optional<DatasetSummary> holdout;               ///< tank predicted from a CFD-only fit
   std::optional<FitResult> holdout_fit;
   std::vector<CrossValidationRow> cross_validation;

@@ -242,7 +242,7 @@ int cmd_balance(const BalanceOptions& o) {
     else
       std::printf("  %9s   failed: %s\n", g(p.tow_speed, 3).c_str(), p.message.c_str());
   }
-  std::printf("  net = T_S - R_hull, + pushes the boat forward\n");
+  std::printf("  V = the carriage's tow speed; T1, T2 = bow and stern foil pairs; net = T_S - R_hull, + pushes the boat forward\n");
   if (eq.empty()) {
     const std::size_t n_run = speeds.size() - static_cast<std::size_t>(n_failed);
     const std::string failed = n_failed ? "; " + std::to_string(n_failed) + " of " + std::to_string(speeds.size()) +

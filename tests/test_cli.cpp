@@ -377,12 +377,10 @@ TEST(Cli, SimulateKilledMidRunLeavesNoTemporaryFile) {
   // slow machine cannot send the signal before the file and its guard are there; exit 2 if the
   // file never appears within 30 s). 143 = 128 + SIGTERM: the guard removes the file, then lets
   // the signal end the process as it would have.
-  const std::string script =
+  const int st = wavecat_test::signal_when_ready(
       quote(WAVECAT_BINARY) + " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
-      quote(out) + " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -e " + quote(out + ".tmp") +
-      " ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; [ -e " + quote(out + ".tmp") +
-      " ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
-  const int st = std::system(("sh -c " + quote(script)).c_str());
+          quote(out) + " >/dev/null 2>&1",
+      "[ -e " + quote(out + ".tmp") + " ]", "kill -TERM $pid; wait $pid; exit $?");
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 143) << "2: the .tmp file never appeared";
   EXPECT_FALSE(fs::exists(out + ".tmp"));
@@ -400,14 +398,12 @@ TEST(Cli, SignalGuardKeepsIgnoredSignalsIgnored) {
   const std::string out = temp_path("nohup.csv");
   fs::remove(out);
   fs::remove(out + ".tmp");
-  const std::string script =
+  const int st = wavecat_test::signal_when_ready(
       "trap '' HUP; " + quote(WAVECAT_BINARY) +
-      " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " + quote(out) +
-      " >/dev/null 2>&1 & pid=$!; i=0; while [ ! -e " + quote(out + ".tmp") +
-      " ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; [ -e " + quote(out + ".tmp") +
-      " ] || { kill -KILL $pid; exit 2; }; kill -HUP $pid; sleep 0.5; "
-      "if kill -0 $pid 2>/dev/null; then kill -TERM $pid; wait $pid; exit 0; else exit 1; fi";
-  const int st = std::system(("sh -c " + quote(script)).c_str());
+          " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " + quote(out) +
+          " >/dev/null 2>&1",
+      "[ -e " + quote(out + ".tmp") + " ]",
+      "kill -HUP $pid; sleep 0.5; if kill -0 $pid 2>/dev/null; then kill -TERM $pid; wait $pid; exit 0; else exit 1; fi");
   ASSERT_TRUE(WIFEXITED(st));
   // 0: alive after SIGHUP; 1: died of it; 2: its .tmp file never appeared (nothing checked).
   EXPECT_EQ(WEXITSTATUS(st), 0) << "1: the run died of an ignored SIGHUP; 2: no .tmp file";

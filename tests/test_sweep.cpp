@@ -29,6 +29,7 @@ namespace {
 
 using wavecat_test::CliRun;
 using wavecat_test::lines_of;
+using wavecat_test::quote;
 using wavecat_test::run_wavecat;
 using wavecat_test::slurp;
 
@@ -269,14 +270,11 @@ TEST(SweepCli, KilledSweepSaysWhatItKeptAndResumesToTheSameFile) {
   auto killed_run = [&](const std::string& out, const std::string& err_redirect) {
     fs::remove(d / out);
     const std::string k = (d / out).string();
-    const std::string script =
-        "cd '" + d.string() + "' && '" WAVECAT_BINARY "' " + sweep + " --out " + out + " >k.out " + err_redirect +
-        " & pid=$!; i=0; "
-        "while [ \"$(grep -v '^#' '" + k + "' 2>/dev/null | wc -l)\" -lt 6 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; "
-        "[ $i -lt 1200 ] || { kill -KILL $pid; exit 2; }; kill -TERM $pid; wait $pid; exit $?";
-    std::string q;
-    for (char c : script) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return std::system(("sh -c '" + q + "'").c_str());
+    return wavecat_test::signal_when_ready(
+        "cd " + quote(d.string()) + " && " + quote(WAVECAT_BINARY) + " " + sweep + " --out " + out + " >k.out " +
+            err_redirect,
+        "[ \"$(grep -v '^#' " + quote(k) + " 2>/dev/null | wc -l)\" -ge 6 ]", "kill -TERM $pid; wait $pid; exit $?",
+        60.0);
   };
   // With stderr closed (`2>&-`) the notice must not land in the CSV (the file would take
   // descriptor 2; main() holds 0-2 on /dev/null), and the file still resumes.

@@ -69,7 +69,7 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
   // A parameter set twice is a mistake to report, not a silent "last one wins".
   std::map<std::string, std::string> given;
   for (const auto& s : sets) {
-    const std::string name = s.substr(0, s.find('='));
+    const std::string name = assignment_name(s);
     if (const auto [it, fresh] = given.emplace(name, s); !fresh)
       throw std::invalid_argument("--set " + name + ": given twice (" + it->second + ", " + s + ")");
   }

@@ -349,18 +349,14 @@ int run_cli(int argc, char** argv) {
   }
   try {
     for (CLI::App* sub : app.get_subcommands()) require_distinct_files(sub);
-    auto dispatch = [&]() -> int {
-      if (*f) return cmd_forecast(fo);
-      if (*s) return cmd_simulate(so, sim_out);
-      if (*p) return cmd_params(params_json, po);
-      if (*sw) return run_sweep();
-      if (*cal) return run_calibrate();
-      if (*val) return run_validate();
-      if (*opt) return run_optimise();
-      if (*bal) return run_balance();
-      return 1;
-    };
-    return dispatch();
+    if (*f) return cmd_forecast(fo);
+    if (*s) return cmd_simulate(so, sim_out);
+    if (*p) return cmd_params(params_json, po);
+    if (*sw) return run_sweep();
+    if (*cal) return run_calibrate();
+    if (*val) return run_validate();
+    if (*opt) return run_optimise();
+    if (*bal) return run_balance();
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 3;

@@ -55,9 +55,6 @@ struct OptimiseOptions {
   CLI::Option *wave_height_opt = nullptr, *wavelength_opt = nullptr, *heading_opt = nullptr;
 };
 
-/// Shortest text that reads back to exactly x (io/format.hpp).
-std::string g17(double x) { return format_shortest(x); }
-
 nlohmann::ordered_json values_json(const OptimiseSpec& spec, const std::vector<double>& x) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < spec.variables.size() && i < x.size(); ++i) j[spec.variables[i].name] = x[i];
@@ -68,18 +65,17 @@ nlohmann::ordered_json values_json(const OptimiseSpec& spec, const std::vector<d
 std::string reproduce_command(const OptimiseOptions& o, const OptimiseSpec& spec, const std::string& vessel) {
   std::string s;
   if (spec.objective == ObjectiveKind::MeanSpeed) {
-    s = "wavecat forecast --vessel " + vessel + " --wave-height " + g17(spec.base.wave.height) +
-        " --wavelength " + g17(spec.base.wave.wavelength) + " --heading " + heading_name(spec.base.wave.heading);
+    s = "wavecat forecast --vessel " + vessel + " --wave-height " + format_shortest(spec.base.wave.height) +
+        " --wavelength " + format_shortest(spec.base.wave.wavelength) + " --heading " + heading_name(spec.base.wave.heading);
   } else {
     s = "wavecat sweep --vessel " + vessel + " --sea-states " + o.sea_states;
   }
-  s += " --wave-theory " + o.theory + " --depth " + g17(o.depth) + " --dt " + g17(o.dt) + " --duration " +
-       g17(o.duration);
+  s += " --wave-theory " + o.theory + " --depth " + format_shortest(o.depth) + " --dt " + format_shortest(o.dt) + " --duration " +
+       format_shortest(o.duration);
   if (!o.coefficients_file.empty()) s += " --coefficients " + o.coefficients_file;
   // Coefficient values are not part of a vessel file: repeat the --set ones and the optimised ones.
   for (const auto& a : o.sets) {
-    const auto eq = a.find('=');
-    const ParamInfo* p = find_parameter(a.substr(0, eq));
+    const ParamInfo* p = find_parameter(assignment_name(a));
     if (p && p->kind == ParamKind::Coefficient) s += " --set " + a;
   }
   for (const auto& dv : spec.variables) {
@@ -95,7 +91,7 @@ std::string with_coefficient_values(std::string cmd, const OptimiseSpec& spec, c
   for (std::size_t i = 0; i < spec.variables.size(); ++i) {
     const std::string key = " --set " + spec.variables[i].name + "=@";
     const auto pos = cmd.find(key);
-    if (pos != std::string::npos) cmd.replace(pos, key.size(), " --set " + spec.variables[i].name + "=" + g17(r.best_x[i]));
+    if (pos != std::string::npos) cmd.replace(pos, key.size(), " --set " + spec.variables[i].name + "=" + format_shortest(r.best_x[i]));
   }
   return cmd;
 }
@@ -104,16 +100,16 @@ std::string with_coefficient_values(std::string cmd, const OptimiseSpec& spec, c
 std::string command_summary(const OptimiseOptions& o, const OptimiseSpec& spec, const std::string& vessel_path,
                             const std::string& coef_path) {
   std::string s;
-  for (const auto& v : spec.variables) s += "--vary " + v.name + "=" + g17(v.lo) + ":" + g17(v.hi) + " ";
+  for (const auto& v : spec.variables) s += "--vary " + v.name + "=" + format_shortest(v.lo) + ":" + format_shortest(v.hi) + " ";
   if (spec.objective == ObjectiveKind::MeanSpeed)
-    s += "--wave-height " + g17(spec.base.wave.height) + " --wavelength " + g17(spec.base.wave.wavelength) +
+    s += "--wave-height " + format_shortest(spec.base.wave.height) + " --wavelength " + format_shortest(spec.base.wave.wavelength) +
          " --heading " + heading_name(spec.base.wave.heading) + " ";
   else
     s += "--sea-states " + o.sea_states + " ";
   s += "--algorithm " + std::string(algorithm_name(spec.algorithm)) + " --max-evals " +
-       std::to_string(spec.max_evals) + " --xtol " + g17(spec.xtol) + " --seed " + std::to_string(spec.seed) +
-       " --wave-theory " + o.theory + " --depth " + g17(o.depth) + " --dt " + g17(o.dt) + " --duration " +
-       g17(o.duration) + " --vessel " + vessel_path + " --coefficients " + coef_path;
+       std::to_string(spec.max_evals) + " --xtol " + format_shortest(spec.xtol) + " --seed " + std::to_string(spec.seed) +
+       " --wave-theory " + o.theory + " --depth " + format_shortest(o.depth) + " --dt " + format_shortest(o.dt) + " --duration " +
+       format_shortest(o.duration) + " --vessel " + vessel_path + " --coefficients " + coef_path;
   for (const auto& a : o.sets) s += " --set " + a;
   s += " --objective " + std::string(objective_name(spec.objective)) + " (maximised, m/s) objective=" +
        objective_quantity(spec.objective);
@@ -282,8 +278,8 @@ int cmd_optimise(const OptimiseOptions& o) {
     std::string header =
         "wavecat optimise: best design of " + std::to_string(r.evaluations) + " evaluations (evaluation " +
         std::to_string(r.best_index) + "; stopped: " + r.stop_reason + "), algorithm " + algorithm_name(spec.algorithm) +
-        "\nobjective " + objective_name(spec.objective) + " = " + g17(r.best.objective) + " m/s; baseline " +
-        (r.baseline.status == EvalStatus::Ok ? g17(r.baseline.objective) + " m/s"
+        "\nobjective " + objective_name(spec.objective) + " = " + format_shortest(r.best.objective) + " m/s; baseline " +
+        (r.baseline.status == EvalStatus::Ok ? format_shortest(r.baseline.objective) + " m/s"
                                              : std::string(eval_status_name(r.baseline.status))) +
         "\nvaried: " + values_text(spec, r.best_x) + "\nstarting from " + vessel_path + " (coefficients " +
         coef_path + (o.sets.empty() ? "" : ", with --set") + ")\nreproduce: " + reproduce;

@@ -147,7 +147,7 @@ int cmd_sweep(const SweepOptions& o) {
   // A value both fixed and varied: the --vary list would silently win (optimise, by contrast,
   // starts from the --set value), so it is refused.
   for (const auto& a : o.sets) {
-    const std::string name = a.substr(0, a.find('='));
+    const std::string name = assignment_name(a);
     for (const auto& p : spec.parameters)
       if (p.name == name)
         throw std::invalid_argument("--set " + name + ": also varied by --vary " + name + "; give it in one of the two");
@@ -288,7 +288,7 @@ int cmd_sweep(const SweepOptions& o) {
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   // The threads that had work: no more than the cases run (at least one).
-  const std::size_t used = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(ro.threads, 1)), todo.size()));
+  const std::size_t used = std::max<std::size_t>(1, std::min<std::size_t>(ro.threads, todo.size()));
   std::printf("wavecat sweep: %zu case%s (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%zu thread%s)\n",
               cases.size(), cases.size() == 1 ? "" : "s", counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, used,
               used == 1 ? "" : "s");

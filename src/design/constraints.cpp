@@ -5,8 +5,6 @@
 
 namespace wavecat {
 
-double foil_swept_radius(const FoilParams& f) { return f.chord * std::max(f.pivot, 1.0 - f.pivot); }
-
 std::vector<ConstraintValue> vessel_constraints(const Vessel& v) {
   const auto& h = v.hull;
   std::vector<ConstraintValue> g;

@@ -47,7 +47,4 @@ bool constraints_feasible(const std::vector<ConstraintValue>& g);
 /// Sum of the violations, m.
 double total_violation(const std::vector<ConstraintValue>& g);
 
-/// Swept radius of a foil pair about its hinge: chord * max(pivot, 1 - pivot), m.
-double foil_swept_radius(const FoilParams& f);
-
 }  // namespace wavecat

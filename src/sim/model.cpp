@@ -180,7 +180,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   std::string deepest;
   for (int i = 0; i < 2; ++i) {
     const FoilParams& fp = v.foil[i];
-    const double r = fp.depth + fp.chord * std::max(fp.pivot, 1.0 - fp.pivot);
+    const double r = fp.depth + foil_swept_radius(fp);
     if (r > reach) {
       reach = r;
       deepest = "foil" + std::to_string(i + 1);

@@ -135,7 +135,7 @@ void apply_assignment(std::string_view a, Vessel& v, Coefficients& c) {
   const auto eq = a.find('=');
   if (eq == std::string_view::npos)
     throw std::invalid_argument("--set " + std::string(a) + ": expected NAME=VALUE");
-  const std::string name(a.substr(0, eq));
+  const std::string name = assignment_name(a);
   const ParamInfo* p = find_parameter(name);
   if (!p)
     throw std::invalid_argument("--set " + name + ": unknown parameter (see `wavecat params`)");
@@ -161,14 +161,13 @@ void check_vessel_consistency(const Vessel& v) {
       fail(p + "x = " + fmt(f.x) + ": shaft must be within the hull length [0, " + fmt(h.length) + "] m");
     // The foil's swept circle (radius = largest distance from the hinge to an edge) must stay
     // below the keel at rest.
-    const double reach = f.chord * std::max(f.pivot, 1.0 - f.pivot);
+    const double reach = foil_swept_radius(f);
     if (f.depth - reach * std::sin(f.stop_angle) <= h.design_draft)
       fail(p + "depth = " + fmt(f.depth) + ": foil must clear the keel over its swing; need depth > " +
            fmt(h.design_draft + reach * std::sin(f.stop_angle)) + " m");
   }
   // Foils clear of each other: swept circles must not overlap.
-  const double r0 = v.foil[0].chord * std::max(v.foil[0].pivot, 1.0 - v.foil[0].pivot);
-  const double r1 = v.foil[1].chord * std::max(v.foil[1].pivot, 1.0 - v.foil[1].pivot);
+  const double r0 = foil_swept_radius(v.foil[0]), r1 = foil_swept_radius(v.foil[1]);
   const double dx = v.foil[1].x - v.foil[0].x, dz = v.foil[1].depth - v.foil[0].depth;
   if (std::hypot(dx, dz) <= r0 + r1)
     fail("foil1.x = " + fmt(v.foil[0].x) + " m and foil2.x = " + fmt(v.foil[1].x) +

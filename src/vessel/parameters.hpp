@@ -44,6 +44,11 @@ void set_parameter(const ParamInfo& p, double display_value, Vessel& v, Coeffici
 /// text or out-of-range values.
 void apply_assignment(std::string_view assignment, Vessel& v, Coefficients& c);
 
+/// The NAME of a --set NAME=VALUE (the whole text when it has no '=').
+inline std::string assignment_name(std::string_view assignment) {
+  return std::string(assignment.substr(0, assignment.find('=')));
+}
+
 /// Cross-parameter consistency (foils inside the hull length, below the keel, clear of each
 /// other over their swing, ...). Throws std::invalid_argument naming the offending parameter.
 void check_vessel_consistency(const Vessel& v);

@@ -6,6 +6,7 @@
 // Body frame of the hull: origin at the hull centre of gravity, x forward (toward the bow), z up,
 // y to port. Pitch theta is a rotation about +y, so positive pitch is bow DOWN (the paper's sign).
 // Positions along the hull in this file are measured aft from the bow, heights above the keel.
+#include <algorithm>
 
 namespace wavecat {
 
@@ -42,6 +43,11 @@ struct FoilParams {
   double stop_stiffness = 2000; ///< stiffness of the (soft) stops, N m/rad
   int count = 2;                ///< foils in the pair, - (Table 1: four foils in two pairs)
 };
+
+/// Swept radius of a foil pair about its hinge: chord * max(pivot, 1 - pivot), m. The farthest
+/// any point of the chord gets from the hinge over the swing (the overlap, keel-clearance and
+/// water-depth checks all use it).
+inline double foil_swept_radius(const FoilParams& f) { return f.chord * std::max(f.pivot, 1.0 - f.pivot); }
 
 struct Vessel {
   HullParams hull;

@@ -63,6 +63,20 @@ inline std::string quote(const std::string& s) {
 
 inline std::string read_file(const std::string& path) { return slurp(path); }
 
+/// For tests that signal a running command: runs the shell command `start` in the background
+/// (its pid in $pid), polls the shell condition `ready` every 0.05 s for up to `seconds`, then
+/// runs `then` (which signals $pid and sets the exit status). If `ready` never holds, the process
+/// is killed and the status is 2 (nothing was checked). Polling instead of sleeping keeps a slow
+/// machine from signalling before the command has got there. Returns std::system's status.
+inline int signal_when_ready(const std::string& start, const std::string& ready, const std::string& then,
+                             double seconds = 30.0) {
+  const int polls = static_cast<int>(seconds / 0.05);
+  const std::string script = start + " & pid=$!; i=0; while ! { " + ready + "; } && [ $i -lt " +
+                             std::to_string(polls) + " ]; do sleep 0.05; i=$((i+1)); done; { " + ready +
+                             "; } || { kill -KILL $pid; exit 2; }; " + then;
+  return std::system(("sh -c " + quote(script)).c_str());
+}
+
 /// Runs `wavecat ARGS` in the current directory: stdout through a pipe, stderr through the
 /// file `err_file` (removed afterwards).
 inline CliRun run_wavecat_here(const std::string& args, const std::string& err_file) {

@@ -309,6 +309,39 @@ TEST(ForecastConvergence, ShippedCoefficientsSpeedChangesLessThanHalfPercentWhen
   EXPECT_LT(std::abs(v1 - v2) / v2, 0.005);
 }
 
+// The same budget on every cell of the paper's 4 x 4 grid (H 0.15-0.30 m, lambda 6-12 m) with the
+// shipped calibration. The model has more than one periodic state in some cells, and the step
+// decides which one a run settles on when the step is too coarse: at the former default 0.05 s
+// six cells failed this (0.15 m / 8 m by 5.1 %, 0.20 m / 8 m by 2.3 %, 0.15 m / 6 m, 0.20 m / 6 m
+// and 0.30 m / 6 m by 1.0-1.4 %), measured in session 10. At 0.025 s 15 cells are within 0.47 %;
+// 0.15 m / 6 m is at 0.96 %: that boat creeps (steady only after ~220 s of the 240 s) and its
+// speed wanders by +-0.6 % between windows at every step (0.2266-0.2292 m/s from 0.03 to
+// 0.00625 s), so 1 % is its floor, not a step effect. Hence: every cell within 1 %, and at
+// most one outside 0.5 %.
+TEST(ForecastConvergence, ShippedCoefficientsMeetTheBudgetOnAllSixteenPaperCells) {
+  const double d = RunOptions{}.dt;
+  double worst = 0.0;
+  int outside = 0;
+  for (double H : {0.15, 0.20, 0.25, 0.30})
+    for (double L : {6.0, 8.0, 10.0, 12.0}) {
+      auto v = [&](double dt) {
+        CaseSpec cs = default_case(H, L);
+        load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+        cs.run.dt = dt;
+        return forecast(cs).summary.velocity_mean;
+      };
+      const double v1 = v(d), v2 = v(0.5 * d);
+      const double rel = std::abs(v1 - v2) / v2;
+      worst = std::max(worst, rel);
+      std::cout << "[measured] H " << H << " m, lambda " << L << " m: V_C " << v1 << " (dt), " << v2
+                << " (dt/2) m/s, " << 100.0 * rel << " %\n";
+      EXPECT_LT(rel, 0.01) << "H = " << H << " m, lambda = " << L << " m";
+      outside += rel >= 0.005;
+    }
+  std::cout << "[measured] worst " << 100.0 * worst << " %, " << outside << " of 16 outside 0.5 %\n";
+  EXPECT_LE(outside, 1);
+}
+
 // Reference: without waves there is nothing to flap the foils (rest state is an exact
 // equilibrium), so the period-mean foil thrust must vanish; 1e-6 N is ~1e-7 of the ~47 N thrust
 // in 0.25 m waves.
@@ -325,25 +358,31 @@ TEST(ForecastStillWater, NoWavesMeansNoThrust) {
 // Steep short waves (H = 0.4 m, lambda = 5 m, H/lambda = 0.08, well below breaking at 1/7) drive
 // the foils onto their stops every period. Without sub-stepping, RK4 threw the foil through its
 // 2000 N m/rad stop at the forecast's former 0.125 s start-up step ("diverged"), and at 0.05 s it
-// runs but gives 0.062 m/s, 23 % low; the simulator now sub-steps contact at <= 0.025 s.
-// Reference: the same case run from rest at a quarter of the default step (0.0125 s), where the
-// contact is resolved without sub-stepping. 5 %: the speed in this case wanders by a few % between
-// windows (0.0767 / 0.0796 m/s at 0.025 / 0.02 s with the shipped calibration, measured), while a
+// ran but gave 0.062 m/s, 23 % low; the simulator sub-steps contact at <= 0.025 s, so a run at
+// 0.05 s (the default step up to session 9, and any --dt above 0.025 s) splits its steps there,
+// and the default 0.025 s step needs no split.
+// Reference: the same case run from rest at 0.0125 s, where the contact is resolved without
+// sub-stepping. 5 %: the speed in this case wanders by a few % between windows and is not steady
+// within 240 s (0.0767 / 0.0796 m/s at 0.025 / 0.02 s with an earlier calibration; 0.1201 /
+// 0.1198 / 0.1150 m/s at 0.05 / 0.025 / 0.0125 s with the session-10 one, measured), while a
 // mishandled contact changes it by tens of per cent or diverges.
 TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
   CaseSpec cs = default_case(0.4, 5.0);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
   const Summary def = forecast(cs).summary;
-  EXPECT_GT(def.stop_substepped_steps, 0);
+  CaseSpec coarse = cs;
+  coarse.run.dt = 0.05;
+  const Summary c = forecast(coarse).summary;
+  EXPECT_GT(c.stop_substepped_steps, 0);
   cs.run.dt = 0.0125;
   cs.warm_start = false;
   const Summary fine = forecast(cs).summary;
-  std::cout << "[measured] 0.4 m / 5 m: V_C " << def.velocity_mean << " m/s (default step, "
-            << def.stop_substepped_steps << " sub-stepped steps), " << fine.velocity_mean
-            << " m/s (0.0125 s)\n";
-  EXPECT_TRUE(def.steady);
+  std::cout << "[measured] 0.4 m / 5 m: V_C " << def.velocity_mean << " m/s (default step), "
+            << c.velocity_mean << " m/s (0.05 s, " << c.stop_substepped_steps
+            << " sub-stepped steps), " << fine.velocity_mean << " m/s (0.0125 s)\n";
   EXPECT_GT(fine.velocity_mean, 0.05);
   EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.05);
+  EXPECT_LT(std::abs(c.velocity_mean / fine.velocity_mean - 1.0), 0.05);
 }
 
 // The reported hull resistance is the sum of its parts: friction + wave making + added

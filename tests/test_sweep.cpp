@@ -358,10 +358,11 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
     }
     ASSERT_NE(legacy.find("0.20000000000000001"), std::string::npos) << legacy;
     // The fingerprint a d2de896 build (session 8, %.17g everywhere) wrote for this very sweep
-    // with the bundled vessel and calibration: the session-9 number format must not change it
-    // (a regenerated calibration changes it legitimately; then take the new value from a build
-    // of the commit before the format change).
-    EXPECT_NE(ls[0].find("[fingerprint 477216f347f0d78a]"), std::string::npos) << ls[0];
+    // with the bundled vessel and calibration (session 10's, given to it with --coefficients and
+    // --dt 0.025): the session-9 number format must not change it (a regenerated calibration or
+    // a new default step changes it legitimately; then take the new value from a build of that
+    // commit run on the same files and options).
+    EXPECT_NE(ls[0].find("[fingerprint d4e106f032435682]"), std::string::npos) << ls[0];
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);
     ASSERT_EQ(r.rc, 0) << r.err;

@@ -296,7 +296,7 @@ CalibrationConfig load_calibration_config(const std::string& path) {
         cfg_error(path, *t, "[run] dt must be in [0.002, 0.2] s (validate also runs at dt/2)");
       if (!(cfg.eval.duration > 0 && cfg.eval.duration <= 1e5)) cfg_error(path, *t, "[run] duration must be in (0, 100000] s");
       // Every fitting run keeps its samples (40 bytes a step, on each thread): 1e6 steps (2e6 at
-      // validate's dt/2) is ~80 MB a thread, 80 x the shipped 300 s at 0.05 s.
+      // validate's dt/2) is ~80 MB a thread, 83 x the shipped 300 s at 0.025 s.
       if (cfg.eval.duration / cfg.eval.dt > 1e6)
         cfg_error(path, *t, "[run] duration / dt must be at most 1000000 steps (every sample of a fitting run is kept)");
       if (!(cfg.eval.depth >= 0.5 && cfg.eval.depth <= 1e4)) cfg_error(path, *t, "[run] depth must be in [0.5, 10000] m");

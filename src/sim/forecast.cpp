@@ -14,7 +14,7 @@ ForecastResult forecast(const CaseSpec& spec) {
   if (spec.warm_start && spec.run.stop_when_steady && m.wave.spec().height > 0.0 &&
       !std::isfinite(m.switches.tow_speed)) {
     RunOptions coarse = spec.run;
-    coarse.dt = std::min(1.6 * spec.run.dt, 0.08);
+    coarse.dt = std::min(3.2 * spec.run.dt, 0.08);
     coarse.steady_tolerance = 0.02;
     coarse.average_periods = 1;
     coarse.observer = nullptr;

@@ -15,14 +15,15 @@ struct CaseSpec {
   WaveSpec wave;
   BuildOptions build;
   RunOptions run;
-  /// Forecasts (run.stop_when_steady) first run from rest with 1.6 times the time step (at most
-  /// 0.08 s) and a loose 2 % steady criterion, then continue from that state with the requested
-  /// step and the full criterion: ~20 % cheaper than one run from rest at the requested step.
-  /// The model has more than one stable speed in some cells and which one a start-up reaches
-  /// depends on its step, so the factor is chosen by test, not by accuracy: with the shipped
-  /// coefficients 1.6x lands on the same state as the run from rest in all 16 paper cells
-  /// (tests/test_warm_start.cpp), while 1.25x, 1.4x and 1.5x each take another state in one cell
-  /// (0.15 m / 8 m: 0.242 instead of 0.231 m/s at 1.5x) and 2.5x did in two (earlier fit).
+  /// Forecasts (run.stop_when_steady) first run from rest with a start-up step of 3.2 times the
+  /// time step (at most 0.08 s: 0.08 s with the default 0.025 s) and a loose 2 % steady
+  /// criterion, then continue from that state with the requested step and the full criterion.
+  /// The start-up only has to bring the boat near its periodic state; the answer is the fine
+  /// phase's. The model has more than one stable speed in some cells and the start-up decides
+  /// which one a run reaches, so the start-up step is checked against the run from rest at the
+  /// requested step: on all 16 paper cells (tests/test_warm_start.cpp) and, against runs at
+  /// 0.0125 s, on a 1,000-case design sweep, where a 0.08 s start-up leaves 18 cases more than
+  /// 2.5 % away (12 with a 0.04 s one, 36 for the former 0.08 s + 0.05 s scheme). README, Speed.
   /// Off: one run from rest at run.dt.
   bool warm_start = true;
 };

@@ -5,7 +5,9 @@
 // so this is checked, not assumed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "support/shipped_case.hpp"
 
@@ -24,6 +26,7 @@ wavecat::CaseSpec grid_case(double H, double L) { return wavecat_test::shipped_c
 // measured), so 2.5 % separates "same steady state" from "another state".
 TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
   int close = 0;
+  double worst = 0.0;
   for (double H : {0.15, 0.20, 0.25, 0.30}) {
     for (double L : {6.0, 8.0, 10.0, 12.0}) {
       wavecat::CaseSpec cs = grid_case(H, L);
@@ -35,11 +38,15 @@ TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
       const double rel = std::abs(warm / cold - 1.0);
       EXPECT_LT(rel, 0.025) << "H=" << H << " lambda=" << L << ": warm " << warm << " cold " << cold;
       if (rel < 0.005) ++close;
+      worst = std::max(worst, rel);
     }
   }
-  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance (13 of
-  // 16 measured; the other three are the wandering cells).
-  EXPECT_GE(close, 13);
+  std::cout << "[measured] warm against cold: " << close << " of 16 within 0.5 %, worst "
+            << 100.0 * worst << " %\n";
+  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance: 15 of 16
+  // at the 0.025 s default step (worst 0.62 %, measured in session 10); at the former 0.05 s it
+  // was 13 of 16 (worst 1.8 %, the wandering cells).
+  EXPECT_GE(close, 15);
 }
 
 // The warm start is cheaper than the run from rest it replaces (fewer right-hand sides).

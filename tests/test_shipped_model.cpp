@@ -3,8 +3,8 @@
 // piece of the model; these check the assembled product's answer, so that a change anywhere in
 // the physics (a friction constant 2 % off, a lift lag term dropped) that the piece-wise tests
 // let through still shows here. A deliberate model change must update the calibration and these
-// numbers together (measured in session 10 with the 0.025 s default step and the calibration refitted at
-// it; calibration/REPORT.md lists the same cells).
+// numbers together (measured in session 10 with the 0.025 s default step and the calibration
+// refitted at it; calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
 #include "support/shipped_case.hpp"

@@ -79,8 +79,8 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   for (const auto& c : j["checks"]) all = all && c["pass"].get<bool>();
   EXPECT_EQ(all, pass);
   // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 10, fit
-  // and runs at the 0.025 s step: CFD V_C 10.7 %, tank V_C 11.7 %, T_S 49.4 %, R_hull 30.7 %): pinned to +-1 point, so a change that
-  // makes the shipped model worse (or better, which then belongs in the report) is seen here;
+  // and runs at the 0.025 s step: CFD V_C 10.7 %, tank V_C 11.7 %, T_S 49.4 %, R_hull 30.7 %):
+  // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
       {"cfd_velocity", 0.1073}, {"tank_velocity", 0.1167}, {"cfd_thrust", 0.4944}, {"cfd_resistance", 0.3073}};

@@ -40,14 +40,14 @@ struct RunOptions {
   /// Fixed time step, s. 0.025 s (~60-120 steps per encounter period): the forecast's V_C on
   /// the paper's 16 cells is within 0.5 % of the one at half the step (0.0125 s), the
   /// convergence budget of the simulator issue, in 15 of them (worst 0.47 %); the 16th,
-  /// 0.15 m / 6 m, is at 0.96 %, the +-0.6 % window-to-window wander of a boat that creeps
-  /// for ~220 s, at any step (tests/test_dynamics.cpp ForecastConvergence). 0.05 s, the
-  /// default up to session 9, met it in 10 of the 16 only: the
-  /// model has more than one periodic state in some cells and at 0.05 s the discrete dynamics
-  /// settled on another one (0.15 m / 8 m: 0.230 against 0.243 m/s at 0.025-0.0125 s, -5.1 %;
-  /// 0.20 m / 8 m -2.3 %; three more by 1.0-1.4 %), and over a 1,000-case design sweep 36 cases
-  /// were more than 2.5 % from the 0.0125 s answer (10 inside the calibrated sea states,
-  /// two by ~30 %), against 18 (1) with this step. README, Speed.
+  /// 0.15 m / 6 m, is at 0.96 %, the +-0.6 % window-to-window wander of a boat that creeps for
+  /// ~220 s, at any step (tests/test_dynamics.cpp ForecastConvergence). 0.05 s, the default up
+  /// to session 9, met it in 10 of the 16 only: the model has more than one periodic state in
+  /// some cells, and at 0.05 s the discrete dynamics settled on another one (0.15 m / 8 m: 0.230
+  /// against 0.243 m/s at 0.025-0.0125 s, -5.1 %; 0.20 m / 8 m -2.3 %; three more by
+  /// 1.0-1.4 %), and over a 1,000-case design sweep 36 cases were more than 2.5 % from the
+  /// 0.0125 s answer (10 inside the calibrated sea states, two by ~30 %), against 18 (1) with
+  /// this step. README, Speed.
   double dt = 0.025;
   double duration = 240.0;      ///< longest simulated time, s
   bool stop_when_steady = true; ///< forecast: stop once the averaging window after steady is done

@@ -154,7 +154,7 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(ls[6].rfind("# equilibrium 0.8", 0), 0u) << ls[6];
   EXPECT_NE(ls[6].find(" m/s stable slope -"), std::string::npos) << ls[6];
   EXPECT_EQ(ls[0].rfind("# wavecat balance: H=0.25 m, lambda=8 m, heading=head, theory=airy, depth=10 m, "
-                        "dt=0.025 s, duration=240 s", 0), 0u) << ls[0];
+                        "dt=0.025 s, duration=360 s", 0), 0u) << ls[0];
   EXPECT_EQ(ls[1], "tow_speed_mps,velocity_mean_mps,thrust_total_mean_N,thrust_foil1_mean_N,"
                    "thrust_foil2_mean_N,hull_resistance_mean_N,net_force_N,steady,status,message");
   const auto row = split_csv_line(ls[2]);

@@ -3,8 +3,9 @@
 // piece of the model; these check the assembled product's answer, so that a change anywhere in
 // the physics (a friction constant 2 % off, a lift lag term dropped) that the piece-wise tests
 // let through still shows here. A deliberate model change must update the calibration and these
-// numbers together (measured in session 10 with the 0.025 s default step and the calibration
-// refitted at it; calibration/REPORT.md lists the same cells).
+// numbers together (measured in session 10 with the 0.025 s default step, the 0.2 % steady
+// tolerance and the calibration refitted at that step; calibration/REPORT.md lists the same
+// cells).
 #include <gtest/gtest.h>
 
 #include "support/shipped_case.hpp"
@@ -21,8 +22,8 @@ TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
       {0.25, 8.0, 0.8309186885, 48.3462},
       {0.20, 6.0, 0.5260191943, 33.5508},
-      {0.30, 12.0, 0.4312138059, 15.2696},
-      {0.15, 10.0, 0.1913456732, 3.85035},
+      {0.30, 12.0, 0.4307986580, 15.2030},
+      {0.15, 10.0, 0.1920552836, 3.84758},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/envelope.hpp"
 #include "design/sweep.hpp"
 #include "sim/forecast.hpp"
 #include "support/cli_test_support.hpp"
@@ -357,12 +358,31 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       legacy += row + "\n";
     }
     ASSERT_NE(legacy.find("0.20000000000000001"), std::string::npos) << legacy;
-    // The fingerprint a d2de896 build (session 8, %.17g everywhere) wrote for this very sweep
-    // with the bundled vessel and calibration (session 10's, given to it with --coefficients and
-    // --dt 0.025): the session-9 number format must not change it (a regenerated calibration or
-    // a new default step changes it legitimately; then take the new value from a build of that
-    // commit run on the same files and options).
-    EXPECT_NE(ls[0].find("[fingerprint d4e106f032435682]"), std::string::npos) << ls[0];
+    // The session-9 number format must not change the fingerprint, or no older file would
+    // resume. The same sweep built through the library gives the CLI's fingerprint; with the
+    // steady tolerance that build had (0.3 %, the default up to session 10), it gives the one a
+    // d2de896 build (session 8, %.17g everywhere) wrote for this sweep with the same vessel and
+    // calibration files and --dt 0.025 --duration 20 (measured: d4e106f032435682; a regenerated
+    // calibration changes it legitimately, then take the new value from a d2de896 build run on
+    // the same files and options).
+    {
+      SweepSpec spec;
+      spec.parameters.push_back(parse_vary("foil1.stiffness=150,300"));
+      spec.wave_heights = parse_value_list("0.2,0.3", "--wave-height");
+      spec.wavelengths = parse_value_list("6,8", "--wavelength");
+      spec.headings = {Heading::Head};
+      load_parameter_file(default_vessel_path(), false, spec.base.vessel, spec.base.coef);
+      load_parameter_file(default_coefficients_path(), true, spec.base.vessel, spec.base.coef);
+      spec.base.wave.depth = 10.0;
+      spec.base.wave.theory = WaveTheory::Airy;
+      spec.base.run.dt = 0.025;
+      spec.base.run.duration = 20.0;
+      spec.envelope = load_calibration_envelope(default_coefficients_path());
+      const std::string now = sweep_fingerprint(spec, expand_cases(spec));
+      EXPECT_NE(ls[0].find("[fingerprint " + now + "]"), std::string::npos) << ls[0] << " / " << now;
+      spec.base.run.steady_tolerance = 3e-3;
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "d4e106f032435682");
+    }
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);
     ASSERT_EQ(r.rc, 0) << r.err;

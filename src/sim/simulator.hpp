@@ -39,8 +39,8 @@ constexpr double kMaxSteps = 2e7;
 struct RunOptions {
   /// Fixed time step, s. 0.025 s (~60-120 steps per encounter period): the forecast's V_C on
   /// the paper's 16 cells is within 0.5 % of the one at half the step (0.0125 s), the
-  /// convergence budget of the simulator issue, in 15 of them (worst 0.47 %); the 16th,
-  /// 0.15 m / 6 m, is at 0.96 %, the +-0.6 % window-to-window wander of a boat that creeps for
+  /// convergence budget of the simulator issue, in 15 of them (worst 0.38 %); the 16th,
+  /// 0.15 m / 6 m, is at 0.75 %, the +-0.6 % window-to-window wander of a boat that creeps for
   /// ~220 s, at any step (tests/test_dynamics.cpp ForecastConvergence). 0.05 s, the default up
   /// to session 9, met it in 10 of the 16 only: the model has more than one periodic state in
   /// some cells, and at 0.05 s the discrete dynamics settled on another one (0.15 m / 8 m: 0.230
@@ -49,16 +49,24 @@ struct RunOptions {
   /// 0.0125 s answer (10 inside the calibrated sea states, two by ~30 %), against 18 (1) with
   /// this step. README, Speed.
   double dt = 0.025;
-  double duration = 240.0;      ///< longest simulated time, s
+  /// Longest simulated time, s. 360 s (240 s up to session 10): some boats creep for 200-300 s
+  /// before they settle; at 240 s 16 of the 280 in-range cases of the 1,000-case benchmark sweep
+  /// (H 0.15-0.30 m, lambda 6-12 m) ended "not steady", at 360 s none (README, Speed).
+  double duration = 360.0;
   bool stop_when_steady = true; ///< forecast: stop once the averaging window after steady is done
   /// Whole encounter periods averaged, starting with the three 4-period blocks that showed the
   /// speed steady (so at least 12). The response has period-2 and -4 subharmonics and a slow
   /// wander of up to ~1 % in some cells; 12 periods keep the window-to-window scatter near 0.3 %.
   int average_periods = 12;
   /// Relative change of the four-period mean speed between successive blocks (and of its Aitken
-  /// extrapolation) below which the run is steady. 0.3 %: the averaged V_C then sits within
-  /// ~0.3 % of the long-run mean, inside the 0.5 % time-step convergence budget.
-  double steady_tolerance = 3e-3;
+  /// extrapolation) below which the run is steady. 0.2 % (0.3 % up to session 10). A boat that
+  /// creeps slowly changes its block means by less than the tolerance while still far from its
+  /// final speed, so the tolerance bounds the answer's error only loosely. Measured against the
+  /// mean over 600 s runs on the 280 in-range cases of the 1,000-case benchmark sweep: with
+  /// 0.3 % (and 240 s) 109 forecasts were more than 0.5 % off, 40 more than 1 % and 10 more than
+  /// 2.5 %, all of them low; with 0.2 % and 360 s 55, 15 and 1, for 17 % more right-hand sides
+  /// (0.15 %: 37, 10, 1 for 27 %; 0.1 %: 19, 6, 0 for 42 %). README, Speed.
+  double steady_tolerance = 2e-3;
   /// Called after every step with the state and the outputs at that state (time history).
   std::function<void(const State&, const Outputs&)> observer;
 };

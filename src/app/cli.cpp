@@ -27,6 +27,10 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 
 /// Options shared by every command that runs the model.
+/// Default --duration, s: a forecast runs until steady, at most RunOptions' limit; a simulate
+/// run writes 80 s of history (the start-up and the first steady periods at 0.25 m / 8 m).
+const double kForecastDuration = RunOptions{}.duration, kSimulateDuration = 80.0;
+
 struct CaseOptions {
   double wave_height = std::nan("");
   double wavelength = std::nan("");
@@ -44,7 +48,7 @@ struct CaseOptions {
   bool no_band = false;  // forecast: skip the +-1 sigma band (12 extra runs)
 };
 
-void add_case_options(CLI::App* c, CaseOptions& o, bool wave_required) {
+void add_case_options(CLI::App* c, CaseOptions& o, bool wave_required, double default_duration) {
   auto* h = c->add_option("--wave-height", o.wave_height, "regular wave height H (crest to trough), m; 0 = still water");
   auto* l = c->add_option("--wavelength", o.wavelength, "wavelength lambda, m");
   if (wave_required) { h->required(); l->required(); }
@@ -52,7 +56,7 @@ void add_case_options(CLI::App* c, CaseOptions& o, bool wave_required) {
   c->add_option("--wave-theory", o.theory, "airy | stokes5 (Fenton 1985 fifth order)");
   c->add_option("--depth", o.depth, "water depth, m (default 10, the CFD domain and tank)");
   c->add_option("--dt", o.dt, "time step, s (default " + format_g(RunOptions{}.dt, 6) + ")");
-  c->add_option("--duration", o.duration, "longest simulated time, s");
+  c->add_option("--duration", o.duration, "longest simulated time, s (default " + format_g(default_duration, 6) + ")");
   o.tow_option = c->add_option("--tow-speed", o.tow_speed, "towing-tank mode: hold the hull's surge speed at V m/s and report the mean thrust and resistance there (default: self-propelled)");
   add_vessel_options(c, o.vessel_file, o.coefficients_file, o.sets);
   c->add_flag("--json", o.json, "print one JSON object instead of the table");
@@ -160,7 +164,7 @@ void print_range(const RangeCheck& rc) {
 }
 
 int cmd_forecast(const CaseOptions& o) {
-  CaseSpec cs = make_case(o, RunOptions{}.duration);
+  CaseSpec cs = make_case(o, kForecastDuration);
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed [envelope] fails first
   const ForecastResult r = forecast(cs);
   // The +-1 sigma band costs 12 perturbed forecasts (~0.2 s on 2 cores); --no-band skips it.
@@ -180,7 +184,7 @@ int cmd_forecast(const CaseOptions& o) {
 }
 
 int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
-  CaseSpec cs = make_case(o, 80.0);
+  CaseSpec cs = make_case(o, kSimulateDuration);
   cs.run.stop_when_steady = false;
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   const std::string tmp = out_path + ".tmp";
@@ -311,10 +315,10 @@ int run_cli(int argc, char** argv) {
   bool params_json = false;
 
   auto* f = app.add_subcommand("forecast", "steady self-propelled speed, thrust and motions in a regular wave");
-  add_case_options(f, fo, true);
+  add_case_options(f, fo, true, kForecastDuration);
   f->add_flag("--no-band", fo.no_band, "skip the +-1 sigma speed band from the coefficient covariance (velocity_std_mps = null); a forecast then takes milliseconds");
   auto* s = app.add_subcommand("simulate", "time history from rest, written as CSV");
-  add_case_options(s, so, true);
+  add_case_options(s, so, true, kSimulateDuration);
   s->add_option("--out", sim_out, "output CSV file")->required();
   auto* p = app.add_subcommand("params", "list every parameter: name, unit, value, default, range, meaning");
   add_vessel_options(p, po.vessel_file, po.coefficients_file, po.sets);

@@ -110,7 +110,7 @@ int cmd_balance(const BalanceOptions& o) {
   });
   // Where the run from rest settles (the forecast), for comparison with the equilibria.
   std::optional<double> vc;
-  bool vc_steady = false;
+  bool vc_steady = false;  // true only with a forecast (vc set)
   std::string vc_error;
   try {
     const Summary f = forecast(cs).summary;
@@ -126,7 +126,7 @@ int cmd_balance(const BalanceOptions& o) {
   // Whether the free boat settles at a stable towed equilibrium (within 3 % of it, or 0.01 m/s).
   std::optional<bool> matches;
   const bool any_stable = std::any_of(eq.begin(), eq.end(), [](const Equilibrium& e) { return e.stable; });
-  if (vc && vc_steady && any_stable) {  // an unsettled run is not "away from" anything
+  if (vc_steady && any_stable) {  // an unsettled run is not "away from" anything
     matches = false;
     for (const auto& e : eq)
       if (e.stable && std::abs(e.velocity - *vc) <= std::max(0.03 * std::abs(e.velocity), 0.01)) matches = true;
@@ -135,7 +135,7 @@ int cmd_balance(const BalanceOptions& o) {
   // runs that reached a steady state count: the mean of an unsettled run is no speed the boat
   // holds (a short --duration leaves every run a start-up transient).
   std::vector<double> free_speeds;
-  if (vc && vc_steady) free_speeds.push_back(*vc);
+  if (vc_steady) free_speeds.push_back(*vc);
   for (const auto& r : released)
     if (r.ok && r.summary.steady) {
       const double x = r.summary.velocity_mean;
@@ -277,7 +277,7 @@ int cmd_balance(const BalanceOptions& o) {
     for (const double x : free_speeds) list += (list.empty() ? "" : ", ") + g(x, 3);
     std::printf("  note: the free boat has %zu stable speeds here (%s m/s%s): the start-up\n"
                 "        decides which one it sails at\n", free_speeds.size(), list.c_str(),
-                vc && vc_steady ? "; the first from rest" : "");
+                vc_steady ? "; the first from rest" : "");
   } else if (matches && !*matches) {
     std::printf("  note: the free boat from rest settles away from every stable towed equilibrium: at its\n"
                 "        speed its mean forces differ from the towed runs' (each starts from rest at its speed)\n");

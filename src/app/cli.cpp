@@ -26,11 +26,11 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-/// Options shared by every command that runs the model.
 /// Default --duration, s: a forecast runs until steady, at most RunOptions' limit; a simulate
 /// run writes 80 s of history (the start-up and the first steady periods at 0.25 m / 8 m).
 const double kForecastDuration = RunOptions{}.duration, kSimulateDuration = 80.0;
 
+/// Options shared by every command that runs the model.
 struct CaseOptions {
   double wave_height = std::nan("");
   double wavelength = std::nan("");

@@ -1,7 +1,5 @@
 #include "design/optimise.hpp"
 
-#include "io/format.hpp"
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -42,9 +40,6 @@ std::string g10(double x) {
   std::snprintf(b, sizeof b, "%.10g", x);
   return b;
 }
-
-/// Shortest text that reads back to exactly x (io/format.hpp); NaN as an empty field.
-std::string g17(double x) { return std::isnan(x) ? std::string() : format_shortest(x); }
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -514,13 +509,13 @@ std::string history_header(const OptimiseSpec& spec) {
 }
 
 std::string history_row(const Evaluation& e) {
-  // Appended piece by piece: `"," + g17(x)` inserts at the front of a temporary, which GCC 12
-  // reports as a -Wrestrict false positive from char_traits.h.
+  // Appended piece by piece: `"," + format_value(x)` inserts at the front of a temporary, which
+  // GCC 12 reports as a -Wrestrict false positive from char_traits.h.
   std::string s = std::to_string(e.index);
   s += ',';
-  if (e.score.status != EvalStatus::Failed) s += g17(e.score.objective);
+  if (e.score.status != EvalStatus::Failed) s += format_value(e.score.objective);
   s += ',';
-  s += g17(e.best_objective);
+  s += format_value(e.best_objective);
   s += ',';
   s += e.score.status == EvalStatus::Infeasible ? "0" : "1";
   // steady: 1 when every sea state's forecast settled, 0 when one was averaged over its last
@@ -529,7 +524,7 @@ std::string history_row(const Evaluation& e) {
   if (e.score.status == EvalStatus::Ok) s += all_steady(e.score) ? "1" : "0";
   for (const double x : e.x) {
     s += ',';
-    s += g17(x);
+    s += format_value(x);
   }
   return s;
 }

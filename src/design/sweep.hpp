@@ -136,7 +136,8 @@ void run_sweep(const SweepSpec& spec, const std::vector<SweepCase>& cases,
 
 // ---- CSV -------------------------------------------------------------------------------------
 
-/// %.17g (round-trips); NaN as an empty field, infinities as inf / -inf.
+/// The shortest exact form (io/format.hpp format_shortest); NaN as an empty field, infinities
+/// as inf / -inf. Also the optimiser's history format.
 std::string format_value(double x);
 /// Quotes a field: "...", inner quotes doubled, line breaks replaced by spaces.
 std::string csv_quote(std::string_view s);

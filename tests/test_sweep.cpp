@@ -2,6 +2,8 @@
 // equal to individual forecasts to the bit, identical files for any thread count, --resume after
 // a torn write, one-line errors. Short --duration keeps the whole file to a few seconds.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -464,6 +466,36 @@ TEST(SweepCli, BadVaryIsOneLineNamingTheOption) {
     EXPECT_TRUE(one_line(r.err)) << r.err;
     EXPECT_TRUE(r.err.find("--wave-height") != std::string::npos || r.err.find("--wavelength") != std::string::npos) << r.err;
   }
+}
+
+// Two sweeps on one --out interleaved their rows (duplicated cases in the file) before the output
+// lock: while another process holds the file's lock, a sweep, a --resume and an optimise
+// --history on it stop with one line and leave the file as it was; once released, the sweep runs.
+TEST(SweepCli, SecondWriterOfALockedOutputStopsAndLeavesItAlone) {
+  const fs::path d = scratch();
+  const fs::path f = d / "locked.csv";
+  { std::ofstream(f) << "# wavecat sweep: someone else's rows\n"; }
+  const std::string before = slurp(f);
+  const int fd = ::open(f.c_str(), O_RDWR | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // this test process is "the other writer"
+  for (const std::string extra : {"", " --resume"}) {
+    const CliRun r = run_wavecat(kSmall + " --out locked.csv" + extra, d);
+    EXPECT_EQ(r.rc, 1) << extra;
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_NE(r.err.find("--out locked.csv: another wavecat process is writing this file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(f), before) << extra;
+  }
+  const CliRun o = run_wavecat("optimise --vary foil1.x=0.5:1.0 --wave-height 0.25 --wavelength 8 --max-evals 2 "
+                               "--duration 20 --history locked.csv", d);
+  EXPECT_EQ(o.rc, 1);
+  EXPECT_TRUE(one_line(o.err)) << o.err;
+  EXPECT_NE(o.err.find("--history locked.csv: another wavecat process"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(f), before);
+  ::close(fd);  // released: the same sweep now writes the file
+  const CliRun r = run_wavecat(kSmall + " --out locked.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(lines_of(slurp(f)).size(), 2u + 4u);
 }
 
 TEST(SweepCli, FailedCasesAreRowsAndWriteErrorsFail) {

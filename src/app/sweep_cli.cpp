@@ -175,6 +175,10 @@ int cmd_sweep(const SweepOptions& o) {
   const std::vector<std::string> columns = csv_columns(spec);
   const std::string fingerprint = sweep_fingerprint(spec, cases);
 
+  // One writer per output file: a second sweep (or a --resume while the first still runs) on
+  // the same --out stops here instead of interleaving rows (io/files.hpp OutputFileLock).
+  const OutputFileLock out_lock("--out", o.out);
+
   // Resume: keep the complete rows of a matching file, drop a torn tail.
   std::vector<bool> done(cases.size(), false);
   ExistingOutput existing;

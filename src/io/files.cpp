@@ -2,9 +2,12 @@
 
 #include <atomic>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
@@ -141,6 +144,23 @@ InterruptNotice::~InterruptNotice() {
 }
 
 void InterruptNotice::progress(std::size_t done) { g_notice_done.store(done, std::memory_order_relaxed); }
+
+OutputFileLock::OutputFileLock(const std::string& option, const std::string& path) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) return;  // the writer reports why it cannot write
+  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+  const int err = errno;
+  ::close(fd_);
+  fd_ = -1;
+  if (err == EWOULDBLOCK)
+    throw std::runtime_error(where(path, option) +
+                             ": another wavecat process is writing this file (it holds its lock); wait for it to "
+                             "finish or choose another file");
+}
+
+OutputFileLock::~OutputFileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing drops the lock
+}
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";

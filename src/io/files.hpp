@@ -33,6 +33,25 @@ void require_output_directory(const std::string& path, const std::string& option
 /// normalised absolute path.
 bool same_file(const std::string& a, const std::string& b);
 
+/// While alive, holds an exclusive advisory lock (flock) on the output file `path`, created empty
+/// when missing, so that a second command writing the same file fails at once instead of
+/// interleaving its rows with the first one's (two sweeps on one --out left duplicated rows, and
+/// a --resume of a file still being written read a moving target). Throws std::runtime_error
+/// "OPTION PATH: another wavecat process is writing this file ...". A file that cannot be opened
+/// or locked (missing directory, a filesystem without locks) is left to the writer's own error:
+/// the lock guards against a second writer, it is not a precondition of writing. Released when
+/// destroyed or when the process ends (the kernel drops flock locks with the descriptor).
+class OutputFileLock {
+ public:
+  OutputFileLock(const std::string& option, const std::string& path);
+  ~OutputFileLock();
+  OutputFileLock(const OutputFileLock&) = delete;
+  OutputFileLock& operator=(const OutputFileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 /// While alive, removes `path` if the process is ended by SIGINT, SIGTERM or SIGHUP (then dies of
 /// that signal as it would have), so an interrupted write leaves no temporary file behind (a
 /// killed 10,000 s simulate left a 2.4 GB run.csv.tmp). One path at a time; not copyable.

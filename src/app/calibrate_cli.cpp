@@ -3,6 +3,7 @@
 // run_cli with one call each.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +74,18 @@ const std::vector<Variant>& model_variants() {
       {"no Michell wave making", [](Coefficients& c) { c.wave_making = 0.0; }},
   };
   return v;
+}
+
+/// The fitted variant coefficient files shipped in calibration/variants/fitted/, sorted by name
+/// (none when the directory is missing: a trimmed install still validates).
+std::vector<std::string> fitted_variant_files() {
+  std::vector<std::string> files;
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::path(data_root()) / "calibration" / "variants" / "fitted";
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 void print_progress(const FitProgress& p) {
@@ -175,17 +188,18 @@ int run_validate(const ValidateOptions& o) {
     plain.cross_validate = false;
     plain.covariance.reset();
     plain.forecast_consistency = false;
-    std::string table = "\nModel variants at the shipped coefficients (not refitted): mean abs error per dataset\n";
     char line[256];
-    std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", "variant", "CFD V_C", "tank V_C", "T_S", "R_hull", "trends");
-    table += line;
-    for (const Variant& var : model_variants()) {
-      Coefficients cv = c;
-      var.apply(cv);
+    auto header = [&](const std::string& title) {
+      std::string t = title;
+      std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", "variant", "CFD V_C", "tank V_C", "T_S", "R_hull", "trends");
+      return t + line;
+    };
+    // One row: the four datasets' mean abs errors and the trend checks of a plain validation.
+    auto row = [&](const std::string& name, const Vessel& vv, const Coefficients& cv) {
       std::string cells[4] = {"-", "-", "-", "-"};
       std::string trends = "-";
       try {
-        const ValidationReport rv = validate(v, cv, ref, plain);
+        const ValidationReport rv = validate(vv, cv, ref, plain);
         const char* order[4] = {"cfd_velocity", "tank_velocity", "cfd_thrust", "cfd_resistance"};
         for (int k = 0; k < 4; ++k)
           for (const auto& d : rv.datasets)
@@ -200,9 +214,32 @@ int run_validate(const ValidateOptions& o) {
       } catch (const std::exception& e) {
         trends = "diverged";
       }
-      std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", var.name, cells[0].c_str(),
+      std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", name.c_str(), cells[0].c_str(),
                     cells[1].c_str(), cells[2].c_str(), cells[3].c_str(), trends.c_str());
-      table += line;
+      return std::string(line);
+    };
+    std::string table = header("\nModel variants at the shipped coefficients (not refitted): mean abs error per dataset\n");
+    for (const Variant& var : model_variants()) {
+      Coefficients cv = c;
+      var.apply(cv);
+      table += row(var.name, v, cv);
+    }
+    // The same variants with their own fitted coefficients: a switch judged at coefficients
+    // fitted without it understates what it can do (the stall spread: 34 % not refitted, ~9 %
+    // refitted). Each file in calibration/variants/fitted/ is `calibrate`'s output for the
+    // declaration of the same name in calibration/variants/ (README there); the rows use the
+    // same fixed windows and vessel as the report above.
+    const std::vector<std::string> fitted = fitted_variant_files();
+    if (!fitted.empty()) {
+      table += header("\nModel variants with their own fitted coefficients (calibration/variants/fitted/NAME.toml, written by\n"
+                      "`wavecat calibrate --config calibration/variants/NAME.toml`): mean abs error per dataset\n");
+      for (const std::string& f : fitted) {
+        Vessel vv;
+        Coefficients cv;
+        load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, vv, cv);
+        load_parameter_file(f, true, vv, cv);
+        table += row(std::filesystem::path(f).stem().string(), vv, cv);
+      }
     }
     variants_table = table;
   }
@@ -313,7 +350,7 @@ CLI::App* add_validate_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--thresholds", o->thresholds, "acceptance thresholds (default calibration/thresholds.toml)");
   c->add_option("--holdout", o->holdout, "tank: fit on CFD data only, then predict the tank points")->check(CLI::IsMember({"tank"}));
   c->add_flag("--cross-validate", o->cross_validate, "leave-one-out over the 16 CFD V_C cells (slow)");
-  c->add_flag("--variants", o->variants, "also compare the model variants (unsteady lift, dynamic stall, added-resistance and wave-making terms off) side by side");
+  c->add_flag("--variants", o->variants, "also compare the model variants (unsteady lift, dynamic stall, added-resistance and wave-making terms off) side by side, at the shipped coefficients and with their own fitted ones (calibration/variants/fitted/)");
   c->add_flag("--json", o->json, "print one JSON object");
   c->add_option("--threads", o->threads, "worker threads (default 0 = all cores)");
   run = [o] { return run_validate(*o); };

@@ -241,6 +241,79 @@ TEST(Cli, CalibrateIntoAMissingDirectoryFailsBeforeFittingAndNamesIt) {
   EXPECT_NE(r.err.find("no_such_dir/sub does not exist"), std::string::npos) << r.err;
 }
 
+// Reference: found by the session-11 input review. Whole-file outputs were written to FILE.tmp
+// and renamed over FILE whatever FILE was: `simulate --out /dev/null` run as root turned
+// /dev/null into a plain file, a symbolic link was replaced by a file, a read-only file was
+// overwritten (the rename needs only the directory's permission) and lost its mode. Now a link's
+// target is replaced, a device is written in place, and an existing file keeps its mode. The
+// device is a private copy of /dev/null (mknod, root only), never the real one.
+TEST(Cli, WholeFileOutputsKeepLinksDevicesAndModes) {
+  const fs::path d = temp_path("outputs");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string sim = "simulate --wave-height 0.2 --wavelength 8 --duration 12 --out ";
+  // A link: its target gets the history, the link stays a link.
+  { std::ofstream(d / "target.csv") << "old\n"; }
+  fs::create_symlink("target.csv", d / "link.csv");
+  Result r = wavecat(sim + quote((d / "link.csv").string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "link.csv")));
+  EXPECT_EQ(read_file((d / "target.csv").string()).rfind("# wavecat simulate:", 0), 0u);
+  // An existing file's permission bits survive the replacement (balance --out, simulate --out).
+  { std::ofstream(d / "mode.csv") << "old\n"; }
+  fs::permissions(d / "mode.csv", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  r = wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0.5,0.6 --out " + quote((d / "mode.csv").string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(fs::status(d / "mode.csv").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  EXPECT_NE(read_file((d / "mode.csv").string()), "old\n");  // and it was replaced
+  // A directory is refused at once, naming the option.
+  fs::create_directories(d / "dir.csv");
+  r = wavecat(sim + quote((d / "dir.csv").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("--out " + (d / "dir.csv").string() + ": is a directory"), std::string::npos) << r.err;
+  // A character device is written in place and stays a device.
+  const std::string dev = (d / "null").string();
+  if (std::system(("mknod " + quote(dev) + " c 1 3 2>/dev/null").c_str()) == 0) {
+    for (const std::string& cmd : {sim + quote(dev),
+                                   "balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(dev)}) {
+      r = wavecat(cmd);
+      EXPECT_EQ(r.status, 0) << cmd << "\n" << r.err;
+      EXPECT_TRUE(fs::is_character_file(dev)) << cmd;
+    }
+    EXPECT_FALSE(fs::exists(dev + ".tmp"));
+  }
+  fs::remove_all(d);
+}
+
+// Reference: the session-11 input review. calibrate refused an explicit --config as its
+// output but not the default one, nor the reference CSVs it had just read (`--data D --out
+// D/cfd_velocity.csv` replaced Table 11 by TOML), and found an unwritable --report only after
+// the fit, leaving the new coefficients written without their report.
+TEST(Cli, CalibrateRefusesToWriteOverItsInputsAndFailsBeforeFitting) {
+  const fs::path d = temp_path("calib_inputs");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  fs::copy(std::string(WAVECAT_SOURCE_ROOT) + "/data/reference", d / "data", fs::copy_options::recursive);
+  const std::string table = read_file((d / "data" / "cfd_velocity.csv").string());
+  Result r = wavecat("calibrate --quiet --data " + quote((d / "data").string()) + " --out " +
+                     quote((d / "data" / "cfd_velocity.csv").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("the same file as a reference data file (--data)"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file((d / "data" / "cfd_velocity.csv").string()), table);
+  // A report that is a directory: one line naming --report, before any forecast, and no
+  // coefficients file either.
+  fs::create_directories(d / "report_dir");
+  r = wavecat("calibrate --out " + quote((d / "c.toml").string()) + " --report " + quote((d / "report_dir").string()));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;  // no progress lines: nothing was fitted
+  EXPECT_NE(r.err.find("--report " + (d / "report_dir").string() + ": is a directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "c.toml"));
+  fs::remove_all(d);
+}
+
 // `simulate --out` and `sweep --out` into a missing directory fail with one line that names the
 // directory (they used to say only "cannot open for writing"), and leave no file behind.
 TEST(Cli, SimulateAndSweepIntoAMissingDirectoryNameIt) {

@@ -64,12 +64,7 @@ int cmd_balance(const BalanceOptions& o) {
   if (o.threads < 0 || o.threads > 4096)
     throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   const std::vector<double> speeds = parse_value_list(o.speeds, "--speeds");
-  if (!o.out.empty()) {
-    require_output_directory(o.out, "--out");
-    std::error_code ec;
-    if (std::filesystem::is_directory(o.out, ec))
-      throw std::invalid_argument("--out " + o.out + ": is a directory; give a file name");
-  }
+  if (!o.out.empty()) resolve_output(o.out, "--out");  // a missing directory, a directory, a read-only file: now
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed table fails first
   // The sea state and vessel once, before the runs: a wave above the breaking limit is bad input
   // (exit 1), not a curve of failed points.
@@ -176,7 +171,7 @@ int cmd_balance(const BalanceOptions& o) {
       if (released[i].ok) text += " released-to " + format_value(released[i].summary.velocity_mean) + " m/s";
       text += "\n";
     }
-    write_file_atomically(o.out, text);
+    write_file_atomically(o.out, text, "--out");
   }
 
   if (o.json) {

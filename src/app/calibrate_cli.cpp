@@ -118,13 +118,14 @@ int run_calibrate(const CalibrateOptions& o) {
   const std::string out = o.out.empty() ? default_coefficients_path() : o.out;
   const std::string report = !o.report.empty() ? o.report
                              : (std::filesystem::path(out).parent_path() / "REPORT.md").string();
-  // Fail before the fit, not after it, when an output directory is missing.
-  for (const std::string& f : {out, report}) require_output_directory(f);
+  // Fail before the fit, not after it, when an output cannot be written (a missing directory, a
+  // directory, a read-only file); then both files are written together or neither is.
+  resolve_output(out, "--out");
+  resolve_output(report, "--report");
   if (same_file(out, report))
     throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
   FitResult r = calibrate(v, start, ref, cfg, fo);
-  write_coefficients_file(out, r);
-  write_fit_report(report, r);
+  write_files_atomically({{out, coefficients_file_text(r), "--out"}, {report, fit_report_text(r), "--report"}});
   std::printf("wavecat calibrate: %s after %d iterations, cost %.6g -> %.6g, %ld forecasts, %.1f s wall, %.1f s CPU\n",
               r.termination.c_str(), r.iterations, r.initial_cost, r.final_cost, r.forecasts, r.wall_time_s, r.cpu_time_s);
   for (const auto& p : r.parameters) {

@@ -9,7 +9,10 @@
 #include <optional>
 #include <sstream>
 
+#include "calibration/calibration.hpp"
 #include "calibration/envelope.hpp"
+#include "calibration/reference_data.hpp"
+#include "calibration/validation.hpp"
 #include "app/case_options.hpp"
 #include "app/commands.hpp"
 #include "io/files.hpp"
@@ -187,10 +190,13 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   CaseSpec cs = make_case(o, kSimulateDuration);
   cs.run.stop_when_steady = false;
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
-  const std::string tmp = out_path + ".tmp";
-  require_output_directory(out_path, "--out");  // names a missing directory before the run
+  // Before the run: a missing directory, a directory or a read-only file is named now; a device
+  // or FIFO (/dev/null, a pipe) is written in place, a link's target replaced (io/files.hpp).
+  const OutputTarget target = resolve_output(out_path, "--out");
+  const std::string tmp = target.in_place ? target.path : target.path + ".tmp";
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
-  const TempFileGuard guard(tmp);  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
+  std::optional<TempFileGuard> guard;  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
+  if (!target.in_place) guard.emplace(tmp);
   std::ofstream f(tmp);
   if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
@@ -219,19 +225,14 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
       locked = e.what();
     }
     f.flush();
-    if (!f) throw std::runtime_error(out_path + ": write failed");
+    if (!f) throw std::runtime_error("--out " + out_path + ": write failed");
     f.close();
   } catch (...) {
     f.close();
-    std::remove(tmp.c_str());
+    if (!target.in_place) std::remove(tmp.c_str());
     throw;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, out_path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(out_path + ": cannot write (" + ec.message() + ")");
-  }
+  if (!target.in_place) commit_temporary(tmp, target, "--out");
   if (locked) throw WaveLocked(*locked + " (time history written to " + out_path + ")");
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
@@ -274,6 +275,18 @@ void require_distinct_files(CLI::App* sub) {
     all.emplace_back("the default vessel (--vessel)", default_vessel_path());
   if (sub->get_option_no_throw("--coefficients") && value_of("--coefficients").empty())
     all.emplace_back("the default coefficients (--coefficients)", default_coefficients_path());
+  if (sub->get_option_no_throw("--config") && value_of("--config").empty())
+    all.emplace_back("the default calibration config (--config)", default_calibration_config_path());
+  if (sub->get_option_no_throw("--thresholds") && value_of("--thresholds").empty())
+    all.emplace_back("the default thresholds (--thresholds)", default_thresholds_path());
+  // Every file of the reference data directory (calibrate --report data/cfd_velocity.csv
+  // replaced a table of the paper by a report).
+  if (sub->get_option_no_throw("--data")) {
+    const std::string dir = value_of("--data").empty() ? default_reference_dir() : value_of("--data");
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.is_regular_file(ec)) all.emplace_back("a reference data file (--data)", e.path().string());
+  }
   // Updating a file of the same kind in place is safe (read whole, then written through a
   // temporary file and renamed): calibrate --start c.toml --out c.toml, optimise --vessel v.toml
   // --out-vessel v.toml.

@@ -179,12 +179,8 @@ int cmd_optimise(const OptimiseOptions& o) {
   std::string vessel_path, coef_path;
   const OptimiseSpec spec = make_spec(o, vessel_path, coef_path);
   // A missing --out-vessel directory fails now, not after the whole optimisation.
-  if (!o.out_vessel.empty()) {
-    require_output_directory(o.out_vessel, "--out-vessel");
-    std::error_code ec;
-    if (std::filesystem::is_directory(o.out_vessel, ec))
-      throw std::runtime_error("--out-vessel " + o.out_vessel + ": is a directory; give a file name");
-  }
+  // (resolve_output also refuses a directory or a read-only file.)
+  if (!o.out_vessel.empty()) resolve_output(o.out_vessel, "--out-vessel");
 
   // Each sea state once, before the first evaluation and before any file is written: a wave
   // above the breaking limit is bad input, not eight designs "scored -100" and a history of

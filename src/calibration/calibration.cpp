@@ -1028,7 +1028,7 @@ CalibrationEnvelope fit_envelope(const FitResult& r) {
   return e;
 }
 
-void write_coefficients_file(const std::string& path, const FitResult& r) {
+std::string coefficients_file_text(const FitResult& r) {
   std::ostringstream o;
   o << "# Model coefficients fitted by `wavecat calibrate` (src/calibration/calibration.cpp) to the\n"
        "# JMSE 2021 9 1221 reference data; see calibration/README.md and calibration/REPORT.md.\n"
@@ -1102,10 +1102,14 @@ void write_coefficients_file(const std::string& path, const FitResult& r) {
     o << d << "_mean_abs_rel_error = " << fmt17(s.mean_abs) << "\n";
     o << d << "_max_abs_rel_error = " << fmt17(s.max_abs) << "\n";
   }
-  write_atomically(path, o.str());
+  return o.str();
 }
 
-void write_fit_report(const std::string& path, const FitResult& r) {
+void write_coefficients_file(const std::string& path, const FitResult& r) {
+  write_atomically(path, coefficients_file_text(r));
+}
+
+std::string fit_report_text(const FitResult& r) {
   std::ostringstream o;
   char b[512];
   o << "# Calibration report\n\n";
@@ -1179,7 +1183,11 @@ void write_fit_report(const std::string& path, const FitResult& r) {
     }
   }
   o << "\nMissing reference values (H = 0.15 m, lambda = 12 m in Tables 9 and 10) are skipped.\n";
-  write_atomically(path, o.str());
+  return o.str();
+}
+
+void write_fit_report(const std::string& path, const FitResult& r) {
+  write_atomically(path, fit_report_text(r));
 }
 
 }  // namespace wavecat

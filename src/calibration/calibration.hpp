@@ -212,11 +212,14 @@ double model_value(const std::string& dataset, const CellOutput& c);
 /// run options: what forecasts are checked against (calibration/envelope.hpp).
 CalibrationEnvelope fit_envelope(const FitResult& r);
 
-/// Writes calibration/coefficients.toml ([coef], [sigma], [correlation], [identifiable], [fit],
-/// [envelope], [data]) with %.17g numbers, atomically (temporary file + rename).
+/// The text of calibration/coefficients.toml ([coef], [sigma], [correlation], [identifiable],
+/// [fit], [envelope], [data]) with %.17g numbers; write_coefficients_file writes it atomically
+/// (temporary file + rename).
+std::string coefficients_file_text(const FitResult& r);
 void write_coefficients_file(const std::string& path, const FitResult& r);
 
-/// Writes the Markdown report with the residual of every case, atomically.
+/// The Markdown report with the residual of every case; write_fit_report writes it atomically.
+std::string fit_report_text(const FitResult& r);
 void write_fit_report(const std::string& path, const FitResult& r);
 
 /// Formats with %.17g (round-trip).

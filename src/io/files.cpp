@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
@@ -162,8 +163,56 @@ OutputFileLock::~OutputFileLock() {
   if (fd_ >= 0) ::close(fd_);  // closing drops the lock
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
+OutputTarget resolve_output(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  OutputTarget t;
+  t.path = path;
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(path, ec)) && fs::exists(path, ec)) {
+    const fs::path target = fs::canonical(path, ec);
+    if (!ec) t.path = target.string();
+  }
+  struct stat st {};
+  if (::stat(t.path.c_str(), &st) != 0) {  // a new file: only its directory must be there
+    require_output_directory(t.path, option);
+    return t;
+  }
+  if (S_ISDIR(st.st_mode))
+    throw std::runtime_error(where(path, option) + ": is a directory; give a file name");
+  if (!S_ISREG(st.st_mode)) {
+    t.in_place = true;
+    return t;
+  }
+  if (::access(t.path.c_str(), W_OK) != 0)
+    throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(errno) + ")");
+  t.exists = true;
+  t.mode = st.st_mode & 07777;
+  return t;
+}
+
+void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {
+  if (target.exists) ::chmod(tmp.c_str(), target.mode);  // best effort: the content matters more
+  std::error_code ec;
+  std::filesystem::rename(tmp, target.path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(where(target.path, option) + ": cannot write file (" + ec.message() + ")");
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& text, const std::string& option) {
+  const OutputTarget target = resolve_output(path, option);
+  if (target.in_place) {
+    errno = 0;
+    std::FILE* f = std::fopen(target.path.c_str(), "wb");
+    bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (f && std::fclose(f) != 0) ok = false;  // a full device fails here, at the flush
+    const int err = errno;
+    if (!ok)
+      throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(err ? err : EIO) + ")");
+    return;
+  }
+  const std::string tmp = target.path + ".tmp";
   const TempFileGuard guard(tmp);
   {
     std::ofstream f(tmp, std::ios::binary);
@@ -171,16 +220,37 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     f.flush();
     if (!f) {
       std::remove(tmp.c_str());
-      require_output_directory(path);  // names the usual cause
-      throw std::runtime_error(path + ": cannot write file");
+      throw std::runtime_error(where(path, option) + ": cannot write file");
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write file (" + ec.message() + ")");
+  commit_temporary(tmp, target, option);
+}
+
+void write_files_atomically(const std::vector<FileToWrite>& files) {
+  std::vector<OutputTarget> targets;
+  for (const FileToWrite& f : files) targets.push_back(resolve_output(f.path, f.option));
+  std::vector<std::string> temps;
+  auto remove_temps = [&] {
+    for (const std::string& t : temps) std::remove(t.c_str());
+  };
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (targets[i].in_place) continue;
+    const std::string tmp = targets[i].path + ".tmp";
+    temps.push_back(tmp);
+    std::ofstream out(tmp, std::ios::binary);
+    out << files[i].text;
+    out.flush();
+    if (!out) {
+      remove_temps();
+      throw std::runtime_error(where(files[i].path, files[i].option) + ": cannot write file");
+    }
   }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (!targets[i].in_place) commit_temporary(temps[k++], targets[i], files[i].option);
+  // Devices and FIFOs (/dev/null) have no temporary: written last, in place.
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (targets[i].in_place) write_file_atomically(files[i].path, files[i].text, files[i].option);
 }
 
 void require_output_directory(const std::string& path, const std::string& option) {

@@ -3,6 +3,7 @@
 // errors, and atomic writes (temporary file + rename, so no half-written output is left).
 #include <cstddef>
 #include <string>
+#include <vector>
 #include <toml++/toml.h>
 
 namespace wavecat {
@@ -14,9 +15,40 @@ std::string toml_where(const std::string& path, const toml::source_region& r);
 /// "FILE:LINE:COL: message" for syntax errors.
 toml::table parse_toml_file(const std::string& path);
 
-/// Writes text to path.tmp and renames it over path; removes the temporary and throws
-/// std::runtime_error "PATH: cannot write file (...)" on any failure.
-void write_file_atomically(const std::string& path, const std::string& text);
+/// Where a whole-file output named `path` really goes. Regular files (new or existing) are
+/// written to a temporary beside them and renamed over them, so no half-written file is left;
+/// that rename must not turn something else into a plain file, so:
+///  * a symbolic link is followed (its target is replaced, the link stays);
+///  * an existing device, FIFO or socket (/dev/null, /dev/stdout, a pipe) is written in place
+///    (`in_place`): `simulate --out /dev/null` used to replace /dev/null itself;
+///  * an existing directory, or a regular file this user may not write (mode 444), is refused:
+///    the rename needs only the directory's permission and silently overwrote such files.
+/// Throws std::runtime_error "OPTION PATH: ..." for the refusals and for a missing directory.
+struct OutputTarget {
+  std::string path;       ///< the file to replace or write (links resolved)
+  bool in_place = false;  ///< write into `path` directly (not a regular file)
+  bool exists = false;    ///< a regular file is there now (its permission bits are kept)
+  unsigned mode = 0;      ///< its permission bits
+};
+OutputTarget resolve_output(const std::string& path, const std::string& option = "");
+
+/// Writes text to path.tmp and renames it over path (resolve_output: links followed, devices and
+/// FIFOs written in place, an existing file's permission bits kept); removes the temporary and
+/// throws std::runtime_error "PATH: cannot write file (...)" on any failure.
+void write_file_atomically(const std::string& path, const std::string& text, const std::string& option = "");
+
+/// Writes several files as one output: every temporary is written first, and only when all of
+/// them are complete are they renamed into place, so a failure leaves none of them changed
+/// (calibrate's coefficients and report: a report directory that could not be written used to
+/// leave the new coefficients without their report). Each item: path, text, option for errors.
+struct FileToWrite {
+  std::string path, text, option;
+};
+void write_files_atomically(const std::vector<FileToWrite>& files);
+
+/// Moves a finished temporary (written for resolve_output(path)) into place: keeps the replaced
+/// file's permission bits and renames; removes the temporary and throws on failure.
+void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option = "");
 
 /// Throws std::runtime_error "PATH: file not found", or "PATH: is a directory, not a file", unless
 /// path names a regular file (or a link to one). A non-empty `option` (the CLI option that named

@@ -28,7 +28,8 @@ list(FILTER WAVECAT_LIB_SOURCES EXCLUDE REGEX ".*/src/app/.*")
 
 add_library(wavecat_core STATIC ${WAVECAT_LIB_SOURCES})
 target_include_directories(wavecat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(wavecat_core PUBLIC WAVECAT_SOURCE_ROOT="${WAVECAT_SOURCE_ROOT}")
+target_compile_definitions(wavecat_core PUBLIC WAVECAT_SOURCE_ROOT="${WAVECAT_SOURCE_ROOT}"
+                           WAVECAT_VERSION="${PROJECT_VERSION}")
 # -ffp-contract=off: no fused multiply-adds, so the AVX2 kernels and their scalar fallbacks stay
 # bit-identical even when built with -march flags that have FMA (GCC contracts the two paths
 # differently); -fno-math-errno: sqrt inline (no value change).

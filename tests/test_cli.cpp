@@ -314,6 +314,85 @@ TEST(Cli, CalibrateRefusesToWriteOverItsInputsAndFailsBeforeFitting) {
   fs::remove_all(d);
 }
 
+// Reference: the session-11 input review, each a one-line error that did not say enough:
+// an unknown command ("A subcommand is required"), a value of the wrong kind ("Could not
+// convert: --threads = 1e3"), an out-of-range value printed rounded into the range
+// ("--tow-speed = 10: must be in [-5, 10]"). `--version` was an unknown command too.
+TEST(Cli, ErrorsNameTheCommandTheKindOfValueAndTheExactValue) {
+  Result r = wavecat("bogus");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("unknown command 'bogus': one of forecast, simulate"), std::string::npos) << r.err;
+  r = wavecat("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("wavecat ", 0), 0u) << r.out;
+  r = wavecat("sweep --wave-height 0.2 --wavelength 8 --threads 1e3 --out x.csv");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--threads = 1e3: not an integer"), std::string::npos) << r.err;
+  r = wavecat("forecast --wave-height 0.2 --wavelength 8 --dt abc");
+  EXPECT_NE(r.err.find("--dt = abc: not a number"), std::string::npos) << r.err;
+  r = wavecat("forecast --wave-height 0.2 --wavelength 8 --tow-speed 10.0000001");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--tow-speed = 10.0000001: must be in [-5, 10] m/s"), std::string::npos) << r.err;
+  r = wavecat("forecast --wave-height 0.2 --wavelength 1000.0001");
+  EXPECT_NE(r.err.find("--wavelength = 1000.0001: must be in [0.5, 1000] m"), std::string::npos) << r.err;
+}
+
+// Reference: the session-11 input review. The forecast's start-up phase could use all of
+// --duration and the fine phase then got ten wave periods on top (`--duration 5` simulated
+// 27.7 s), and a run shorter than the wave ramp averaged a ramp period. Now --duration bounds
+// the whole run (to within one step) and a run with no whole period after the ramp is refused.
+TEST(Cli, DurationBoundsTheWholeForecast) {
+  for (const double d : {8.0, 30.0, 60.0}) {
+    const Result r = wavecat("forecast --no-band --json --wave-height 0.25 --wavelength 8 --duration " + std::to_string(d));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_LE(j["simulated_time_s"].get<double>(), d + 0.025 + 1e-9) << d;
+    EXPECT_GE(j["simulated_time_s"].get<double>(), d - 0.08) << d;  // not steady: it ran to the end
+  }
+  const Result r = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8 --duration 5");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("duration = 5 s: too short for one whole encounter period after start-up"), std::string::npos) << r.err;
+}
+
+// Reference: the session-11 input review. A coefficients file's [correlation] that is no
+// correlation matrix (symmetric, unit diagonal, -0.9 elsewhere: eigenvalues down to -0.8 for 3
+// coefficients) gave a band of "+- 0 m/s" (the negative variance floored), and a fractional
+// [fit] average_periods was cast to 0; both were accepted outright with --no-band.
+TEST(Cli, CoefficientFilesWithImpossibleCovarianceTablesAreRefused) {
+  const std::string shipped = read_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/coefficients.toml");
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string t = shipped;
+    const auto p = t.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    if (p != std::string::npos) t.replace(p, from.size(), to);
+    const std::string path = temp_path(name);
+    std::ofstream(path) << t;
+    return path;
+  };
+  const std::string ap = variant("ap.toml", "average_periods = 12", "average_periods = 0.5");
+  for (const std::string extra : {"", " --no-band"}) {
+    const Result r = wavecat("forecast --wave-height 0.25 --wavelength 8 --coefficients " + quote(ap) + extra);
+    EXPECT_EQ(r.status, 1) << extra;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("[fit] average_periods must be an integer in [1, 1000]"), std::string::npos) << r.err;
+  }
+  // Three coefficients with pairwise correlation -0.9: the smallest eigenvalue is 1 - 2 x 0.9.
+  const std::string tbl =
+      "[sigma]\nform_factor = 0.05\nfoil_drag = 0.1\nfoil_lift_slope = 0.01\n\n"
+      "[correlation]\nnames = [\"form_factor\", \"foil_drag\", \"foil_lift_slope\"]\n"
+      "form_factor = [1, -0.9, -0.9]\nfoil_drag = [-0.9, 1, -0.9]\nfoil_lift_slope = [-0.9, -0.9, 1]\n";
+  const std::string np = temp_path("notpsd.toml");
+  std::ofstream(np) << "[coef]\nform_factor = 0.2\nfoil_drag = 1.0\nfoil_lift_slope = 1.0\n\n" << tbl;
+  const Result r = wavecat("forecast --wave-height 0.25 --wavelength 8 --coefficients " + quote(np));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("[correlation] is not a correlation matrix: not positive semi-definite (smallest eigenvalue -0.8)"),
+            std::string::npos) << r.err;
+  std::remove(ap.c_str());
+  std::remove(np.c_str());
+}
+
 // `simulate --out` and `sweep --out` into a missing directory fail with one line that names the
 // directory (they used to say only "cannot open for writing"), and leave no file behind.
 TEST(Cli, SimulateAndSweepIntoAMissingDirectoryNameIt) {

@@ -269,6 +269,27 @@ TEST(ReferenceData, MalformedNumberReportsLineAndColumnOfTheField) {
   EXPECT_ERROR_AT(load_error(dir), f + ":4:8: malformed number '0.6x9'");
 }
 
+// Reference: the session-11 input review. A NUL byte inside a field cut the message short at
+// the byte ("malformed number '0.6" and nothing after it): what() is a C string.
+TEST(ReferenceData, NulByteIsRefusedWithItsLineAndColumn) {
+  const std::string dir = copy_of_bundled();
+  const std::string f = dir + "/cfd_velocity.csv";
+  write_file(f, std::string(kVelocityHeader) + "0.15,6,0.22\n0.25,8,0.6" + std::string(1, '\0') + "9\n");
+  EXPECT_ERROR_AT(load_error(dir), f + ":4:11: NUL byte: not a text CSV file");
+}
+
+// Reference: the session-11 input review. A sea state the wave model cannot run (H = 5 m at
+// lambda = 8 m is far above the 1.136 m breaking limit at 10 m depth) failed only at the first
+// fitting forecast, with a message naming no file.
+TEST(ReferenceData, ASeaStateAboveTheBreakingLimitIsRefusedWithItsLine) {
+  const std::string dir = copy_of_bundled();
+  const std::string f = dir + "/cfd_velocity.csv";
+  write_file(f, std::string(kVelocityHeader) + "0.15,6,0.22\n5,8,0.69\n");
+  const std::string m = load_error(dir);
+  EXPECT_ERROR_AT(m, f + ":4:1: not a sea state the model can run: wave.height = 5");
+  EXPECT_NE(m.find("1.136"), std::string::npos) << m;
+}
+
 TEST(ReferenceData, MalformedNumberColumnCountsLeadingBlanks) {
   const std::string dir = copy_of_bundled();
   const std::string f = dir + "/cfd_velocity.csv";

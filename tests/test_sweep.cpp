@@ -522,6 +522,21 @@ TEST(SweepCli, FailedCasesAreRowsAndWriteErrorsFail) {
   EXPECT_TRUE(one_line(nodir.err)) << nodir.err;
 }
 
+// Reference: the session-11 input review: a NUL byte in a weight cut the message at the byte
+// ("seas.csv:2: weight '1" and nothing after it).
+TEST(SweepCli, SeaStatesWithANulByteAreRefusedInOneWholeLine) {
+  const fs::path d = scratch();
+  {
+    std::ofstream f(d / "nul.csv", std::ios::binary);
+    f << "wave_height_m,wavelength_m,heading,weight\n0.25,8,head,1" << '\0' << "\n";
+  }
+  const CliRun r = run_wavecat("sweep --sea-states nul.csv --duration 20 --out s.csv", d);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("nul.csv:2: NUL byte at column 14: not a text CSV file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "s.csv"));
+}
+
 TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   const fs::path d = scratch();
   {

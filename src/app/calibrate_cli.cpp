@@ -368,8 +368,11 @@ std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::strin
   if (!cov || cov->names.empty()) return std::nullopt;
   try {
     return velocity_uncertainty(cs, *cov).sigma;
-  } catch (const std::exception&) {
-    return std::nullopt;  // a perturbed run diverged: no band rather than no forecast
+  } catch (const std::exception& e) {
+    // A perturbed run diverged: no band rather than no forecast, and said so (the table used
+    // to drop its band line without a word).
+    std::fprintf(stderr, "wavecat forecast: note: no +-1 sigma band: a perturbed forecast failed (%s)\n", e.what());
+    return std::nullopt;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "calibration/uncertainty.hpp"
 #include "vessel/parameters.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -78,7 +79,13 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
   const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
   load_parameter_file_warned(vp, false, v, c, given_names);
   const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
-  if (cf) load_parameter_file_warned(*cf, true, v, c, given_names);
+  if (cf) {
+    // Its [sigma], [correlation] and [fit] tables too, whether or not this command draws the
+    // band from them: a file is valid or not, not valid with --no-band only. First, so a bad
+    // table is the one line printed (not after the partial-file warning).
+    load_coefficient_covariance(*cf);
+    load_parameter_file_warned(*cf, true, v, c, given_names);
+  }
   const std::string cp = cf ? *cf : "(built-in)";
   for (const auto& s : sets) apply_assignment(s, v, c);
   if (vessel_path) *vessel_path = vp;
@@ -94,9 +101,9 @@ void add_vessel_options(CLI::App* c, std::string& vessel_file, std::string& coef
 
 void set_regular_wave(double H, double L, const std::string& heading, CaseSpec& cs) {
   if (!std::isfinite(H) || H < 0.0)
-    throw std::invalid_argument("--wave-height = " + format_g(H, 6) + ": must be a finite number >= 0 m (0 = still water)");
+    throw std::invalid_argument("--wave-height = " + format_shortest(H) + ": must be a finite number >= 0 m (0 = still water)");
   if (!std::isfinite(L) || L < 0.5 || L > 1000.0)
-    throw std::invalid_argument("--wavelength = " + format_g(L, 6) + ": must be in [0.5, 1000] m");
+    throw std::invalid_argument("--wavelength = " + format_shortest(L) + ": must be in [0.5, 1000] m");
   cs.wave.height = H;
   cs.wave.wavelength = L;
   if (heading == "head") cs.wave.heading = Heading::Head;

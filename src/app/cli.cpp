@@ -1,6 +1,8 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +18,7 @@
 #include "app/case_options.hpp"
 #include "app/commands.hpp"
 #include "io/files.hpp"
+#include "io/format.hpp"
 #include "sim/dynamics.hpp"
 #include "sim/forecast.hpp"
 #include "vessel/parameters.hpp"
@@ -84,7 +87,7 @@ CaseSpec make_case(const CaseOptions& o, double default_duration) {
   apply_run_settings(o.depth, o.dt, o.duration.value_or(default_duration), o.theory, cs);
   if (o.tow_option && o.tow_option->count() > 0) {
     if (!std::isfinite(o.tow_speed) || o.tow_speed < -5.0 || o.tow_speed > 10.0)
-      bad("--tow-speed = " + num(o.tow_speed) + ": must be in [-5, 10] m/s");
+      bad("--tow-speed = " + format_shortest(o.tow_speed) + ": must be in [-5, 10] m/s");
     cs.build.switches.tow_speed = o.tow_speed;
   }
   return cs;
@@ -198,7 +201,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   std::optional<TempFileGuard> guard;  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
   if (!target.in_place) guard.emplace(tmp);
   std::ofstream f(tmp);
-  if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing");
+  if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing (" + std::strerror(errno) + ")");
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
     << " m, heading=" << o.heading << ", theory=" << o.theory << ", dt=" << cs.run.dt << " s\n";
   f << "t_s,x_m,u_mps,z_m,theta_deg,phi1_deg,phi2_deg,T1_N,T2_N,R_hull_N,hinge1_fx_N,hinge1_fz_N,"
@@ -354,12 +357,49 @@ int run_cli(int argc, char** argv) {
     for (CLI::Option* opt : sub->get_options())
       if (opt->get_expected_min() > 0) opt->check(non_empty);
 
+  app.set_version_flag("--version", std::string("wavecat ") + WAVECAT_VERSION);
+
+  // A first word that is no command: CLI11 only says "A subcommand is required".
+  const std::vector<CLI::App*> subs = app.get_subcommands([](CLI::App*) { return true; });
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : subs) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "wavecat: error: unknown command '" << printable(argv[1]) << "': one of " << names
+                << " (wavecat --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    // "Could not convert: --threads = 1e3" -> name the kind of value the option takes.
+    std::string msg = e.what();
+    const std::string lead = "Could not convert: ";
+    if (msg.rfind(lead, 0) == 0) {
+      msg = msg.substr(lead.size());
+      const std::string name = msg.substr(0, msg.find(' '));
+      std::string kind = "a value of another form";
+      for (const CLI::App* sub : subs)
+        if (const CLI::Option* o = sub->get_option_no_throw(name)) {
+          const std::string t = o->get_type_name();
+          kind = t == "INT" || t == "UINT" ? "an integer in range" : t == "FLOAT" ? "a number" : "a " + t;
+          if (*sub) break;  // the command being run decides, if it has the option
+        }
+      msg += ": not " + kind + " (wavecat COMMAND --help lists each option and its default)";
+    }
+    std::cerr << "wavecat: error: " << printable(msg) << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 2;

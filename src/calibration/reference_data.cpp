@@ -1,4 +1,5 @@
 #include "calibration/reference_data.hpp"
+#include "waves/regular_wave.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -94,6 +95,9 @@ CsvTable read_csv_strict(const std::string& path, const std::vector<CsvColumn>& 
   while (std::getline(in, buf)) {
     ++line_no;
     if (!buf.empty() && buf.back() == '\r') buf.pop_back();
+    // A NUL byte would cut every message quoting the field short (what() is a C string).
+    if (const std::size_t z = buf.find('\0'); z != std::string::npos)
+      throw_csv_error(path, line_no, static_cast<int>(z) + 1, "NUL byte: not a text CSV file");
     std::string_view line(buf);
     if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // BOM
     const std::size_t first = line.find_first_not_of(" \t");
@@ -199,6 +203,19 @@ std::vector<ReferencePoint> load_hl(const CsvTable& t, const std::string& datase
     ReferencePoint p;
     p.wave_height_m = *r.fields[0].number;
     p.wavelength_m = *r.fields[1].number;
+    // A sea state the wave model cannot represent (above the breaking limit, lambda > 1000 m) is
+    // refused here with its file and line, not at the first fitting forecast ("the model fails
+    // at the start coefficients: wave.height = 5 ..." named no file). Checked at the paper's
+    // 10 m depth (the CFD domain and the tank), the default of every fit.
+    try {
+      WaveSpec ws;
+      ws.height = p.wave_height_m;
+      ws.wavelength = p.wavelength_m;
+      ws.depth = 10.0;
+      (void)RegularWave(ws);
+    } catch (const std::invalid_argument& e) {
+      throw_csv_error(t.path, r.line, r.fields[0].column, std::string("not a sea state the model can run: ") + e.what());
+    }
     p.value = r.fields[value_field].number;
     // A value of 0 (or below) cannot be a relative error's reference; an empty cell stays missing.
     if (p.value) require_positive(t, r, value_field);

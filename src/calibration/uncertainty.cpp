@@ -1,7 +1,9 @@
 #include "calibration/uncertainty.hpp"
 #include "io/files.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -91,23 +93,46 @@ std::optional<CoefficientCovariance> load_coefficient_covariance(const std::stri
       for (std::size_t b = 0; b < a; ++b)
         if (std::abs(cov.correlation(a, b) - cov.correlation(b, a)) > 1e-9)
           fail(path, *cor, "[correlation] is not symmetric (" + cov.names[a].substr(5) + ", " + cov.names[b].substr(5) + ")");
+    // A symmetric matrix with unit diagonal and entries in [-1, 1] need not be a correlation
+    // matrix: -0.9 everywhere off the diagonal has negative eigenvalues, and the propagated
+    // variance came out negative and was floored to a band of +- 0. Round-off of a written
+    // matrix (17 digits) stays far above -1e-9.
+    if (n > 0) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov.correlation, Eigen::EigenvaluesOnly);
+      const double lmin = es.eigenvalues().minCoeff();
+      if (!(lmin > -1e-9)) {
+        char b[96];
+        std::snprintf(b, sizeof b, "%.3g", lmin);
+        fail(path, *cor, std::string("[correlation] is not a correlation matrix: not positive semi-definite (smallest eigenvalue ") + b + ")");
+      }
+    }
   }
   if (const toml::table* fit = tbl["fit"].as_table()) {
-    auto num = [&](const char* k, double& out) {
+    // The run options of the band's perturbed forecasts: the ranges `calibrate` accepts in its
+    // [run] table (a fractional average_periods was cast to 0 and a huge one overflowed).
+    auto num = [&](const char* k, double& out, double lo, double hi, bool lo_inclusive, bool integer) {
       if (const toml::node* nn = fit->get(k)) {
         const auto x = number(*nn);
-        if (!x || !std::isfinite(*x) || *x <= 0) fail(path, *nn, std::string("[fit] ") + k + " must be a number > 0");
+        char b[160];
+        std::snprintf(b, sizeof b, "[fit] %s must be %s in %s%g, %g]", k, integer ? "an integer" : "a number",
+                      lo_inclusive ? "[" : "(", lo, hi);
+        if (!x || !std::isfinite(*x) || !(lo_inclusive ? *x >= lo : *x > lo) || *x > hi ||
+            (integer && *x != std::floor(*x)))
+          fail(path, *nn, b);
         out = *x;
       }
     };
     double ap = cov.eval.average_periods;
-    num("dt", cov.eval.dt);
-    num("duration", cov.eval.duration);
-    num("average_periods", ap);
-    num("depth", cov.eval.depth);
+    num("dt", cov.eval.dt, kMinTimeStep, kMaxTimeStep, true, false);
+    num("duration", cov.eval.duration, 0.0, 1e5, false, false);
+    num("average_periods", ap, 1, 1000, true, true);
+    num("depth", cov.eval.depth, 0.0, 1e4, false, false);
     cov.eval.average_periods = static_cast<int>(ap);
-    if (auto t = (*fit)["theory"].value<std::string>())
+    if (const toml::node* tn = fit->get("theory")) {
+      const auto t = tn->value<std::string>();
+      if (!t || (*t != "airy" && *t != "stokes5")) fail(path, *tn, "[fit] theory must be \"airy\" or \"stokes5\"");
       cov.eval.theory = *t == "stokes5" ? WaveTheory::Stokes5 : WaveTheory::Airy;
+    }
   }
   return cov;
 }

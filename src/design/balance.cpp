@@ -81,7 +81,7 @@ std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<
                                 std::to_string(kMaxBalanceSpeeds));
   for (std::size_t i = 0; i < speeds.size(); ++i) {
     if (!std::isfinite(speeds[i]) || speeds[i] < -5.0 || speeds[i] > 10.0)
-      throw std::invalid_argument("--speeds: " + format_g(speeds[i], 6) + " m/s: each must be in [-5, 10] m/s");
+      throw std::invalid_argument("--speeds: " + format_shortest(speeds[i]) + " m/s: each must be in [-5, 10] m/s");
     if (i > 0 && !(speeds[i] > speeds[i - 1]))
       throw std::invalid_argument("--speeds: must increase (" + format_g(speeds[i - 1], 6) + " then " + format_g(speeds[i], 6) +
                                   " m/s)");

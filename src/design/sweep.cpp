@@ -155,6 +155,9 @@ std::vector<SeaState> read_sea_states(const std::string& path) {
   };
   while (std::getline(f, line)) {
     ++lineno;
+    // A NUL byte would cut every message quoting the field short (what() is a C string).
+    if (const std::size_t z = line.find('\0'); z != std::string::npos)
+      fail("NUL byte at column " + std::to_string(z + 1) + ": not a text CSV file");
     // A UTF-8 byte-order mark (spreadsheets write one) is not part of the header.
     if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     // '#' starts a comment, on a line of its own or after the fields.

@@ -219,8 +219,10 @@ void write_file_atomically(const std::string& path, const std::string& text, con
     f << text;
     f.flush();
     if (!f) {
+      const int err = errno;
       std::remove(tmp.c_str());
-      throw std::runtime_error(where(path, option) + ": cannot write file");
+      throw std::runtime_error(where(path, option) + ": cannot write file" +
+                               (err ? std::string(" (") + std::strerror(err) + ")" : std::string()));
     }
   }
   commit_temporary(tmp, target, option);

@@ -11,9 +11,16 @@ ForecastResult forecast(const CaseSpec& spec) {
   const auto t0 = std::chrono::steady_clock::now();
   const Model m = build_model(spec.vessel, spec.coef, spec.wave, spec.build);
   ForecastResult r;
+  // run.duration bounds the whole forecast, start-up included: the start-up may use all but the
+  // last ten wave periods, which the fine phase keeps (it used to get ten periods on top of the
+  // duration, so `--duration 5` simulated 27.7 s). A duration too short for the start-up to find
+  // a steady state anyway (the ramp and three 4-period blocks) runs from rest at run.dt.
+  const double reserve = 10.0 * m.wave.period();
+  const double coarse_duration = spec.run.duration - reserve;
   if (spec.warm_start && spec.run.stop_when_steady && m.wave.spec().height > 0.0 &&
-      !std::isfinite(m.switches.tow_speed)) {
+      !std::isfinite(m.switches.tow_speed) && coarse_duration >= m.ramp_time + 12.0 * m.wave.period()) {
     RunOptions coarse = spec.run;
+    coarse.duration = coarse_duration;
     coarse.dt = std::min(3.2 * spec.run.dt, 0.08);
     coarse.steady_tolerance = 0.02;
     coarse.average_periods = 1;
@@ -21,7 +28,7 @@ ForecastResult forecast(const CaseSpec& spec) {
     State mid;
     const Summary a = run(m, rest_state(m), coarse, &mid);
     RunOptions fine = spec.run;
-    fine.duration = std::max(spec.run.duration - a.simulated_time, 10.0 * m.wave.period());
+    fine.duration = spec.run.duration - a.simulated_time;  // >= reserve
     r.summary = run(m, mid, fine);
     r.summary.steps += a.steps;
     r.summary.rhs_evaluations += a.rhs_evaluations;

@@ -352,9 +352,13 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     first = steady_index;
     last = opt.stop_when_steady ? std::min(n, steady_index + window_periods) : n;
   } else {
-    // Not steady (or steady detected too late for a window): average the last periods.
+    // Not steady (or steady detected too late for a window): average the last periods, none of
+    // them inside the wave ramp (a 3 s run used to report the mean of a ramp period; a run too
+    // short for one whole period after the ramp is refused below).
     last = n;
-    first = std::max(0, n - window_periods);
+    int after_ramp = 0;
+    while (after_ramp < n && periods[after_ramp].t0 < ramp_end) ++after_ramp;
+    first = std::max(after_ramp, n - window_periods);
     if (steady_index >= 0) first = std::min(first, steady_index - 1);
   }
   if (last - first < 1)

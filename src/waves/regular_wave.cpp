@@ -37,6 +37,7 @@
 // water limits, e.g. A53 cosh(3kh) -> 1/12).  Harmonics cos(j theta), sin(j theta) come from the
 // angle-addition recurrence.  flow() costs one sin/cos pair, one exp and one division.
 #include "waves/regular_wave.hpp"
+#include "io/format.hpp"
 
 #include "core/lanes4.hpp"
 #include "core/simd.hpp"
@@ -192,17 +193,17 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
          ": must be Head or Following");
   if (!std::isfinite(s.wavelength) || s.wavelength < kMinWavelength ||
       s.wavelength > kMaxWavelength)
-    fail("wave.wavelength = " + num(s.wavelength) + ": must be a finite number in [" +
+    fail("wave.wavelength = " + format_shortest(s.wavelength) + ": must be a finite number in [" +
          num(kMinWavelength) + ", " + num(kMaxWavelength) + "] m");
   if (!std::isfinite(s.depth) || s.depth < kMinDepth || s.depth > kMaxDepth)
-    fail("wave.depth = " + num(s.depth) + ": must be a finite number in [" + num(kMinDepth) +
+    fail("wave.depth = " + format_shortest(s.depth) + ": must be a finite number in [" + num(kMinDepth) +
          ", " + num(kMaxDepth) + "] m");
   if (!std::isfinite(s.rho) || !(s.rho > 0.0))
-    fail("wave.rho = " + num(s.rho) + ": must be a finite number > 0 kg/m^3");
+    fail("wave.rho = " + format_shortest(s.rho) + ": must be a finite number > 0 kg/m^3");
   if (!std::isfinite(s.g) || !(s.g > 0.0))
-    fail("wave.g = " + num(s.g) + ": must be a finite number > 0 m/s^2");
+    fail("wave.g = " + format_shortest(s.g) + ": must be a finite number > 0 m/s^2");
   if (!std::isfinite(s.x_crest0))
-    fail("wave.x_crest0 = " + num(s.x_crest0) + ": must be a finite number (m)");
+    fail("wave.x_crest0 = " + format_shortest(s.x_crest0) + ": must be a finite number (m)");
 
   const double h = s.depth, g = s.g, H = s.height;
   k_ = 2.0 * kPi / s.wavelength;
@@ -212,7 +213,7 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
   const double tanh_kh = om / (1.0 + q_);
   const double h_break = kBreakingSteepness * tanh_kh * s.wavelength;
   if (!std::isfinite(H) || H < 0.0 || H > h_break)
-    fail("wave.height = " + num(H) + ": must be a finite number in [0, 0.142*tanh(kh)*lambda = " +
+    fail("wave.height = " + format_shortest(H) + ": must be a finite number in [0, 0.142*tanh(kh)*lambda = " +
          num(h_break) + "] m");
 
   dir_ = (s.heading == Heading::Following) ? 1.0 : -1.0;
@@ -244,7 +245,7 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
       const double mid = 0.5 * (lo + hi);
       (f.usable(0.5 * k_ * mid, kh) ? lo : hi) = mid;
     }
-    fail("wave.height = " + num(H) + ": must be in [0, " + num(lo) +
+    fail("wave.height = " + format_shortest(H) + ": must be in [0, " + num(lo) +
          "] m for theory Stokes5 at this depth and wavelength (5th-order series invalid: "
          "Stokes-Ursell number kH/(2(kh)^3) above 0.5 or crest-to-trough profile not monotone); "
          "use a smaller height or theory Airy");

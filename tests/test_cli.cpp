@@ -529,14 +529,18 @@ TEST(Cli, SimulateKilledMidRunLeavesNoTemporaryFile) {
   // slow machine cannot send the signal before the file and its guard are there; exit 2 if the
   // file never appears within 30 s). 143 = 128 + SIGTERM: the guard removes the file, then lets
   // the signal end the process as it would have.
-  const int st = wavecat_test::signal_when_ready(
-      quote(WAVECAT_BINARY) + " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
-          quote(out) + " >/dev/null 2>&1",
-      "[ -e " + quote(out + ".tmp") + " ]", "kill -TERM $pid; wait $pid; exit $?");
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 143) << "2: the .tmp file never appeared";
-  EXPECT_FALSE(fs::exists(out + ".tmp"));
-  EXPECT_FALSE(fs::exists(out));
+  // Since session 11 also SIGUSR1 and SIGALRM (the input review found them leaving the .tmp):
+  // 138 = 128 + 10, 142 = 128 + 14 on Linux.
+  for (const auto& [sig, code] : {std::pair<std::string, int>{"TERM", 143}, {"USR1", 138}, {"ALRM", 142}}) {
+    const int st = wavecat_test::signal_when_ready(
+        quote(WAVECAT_BINARY) + " simulate --wave-height 0.25 --wavelength 8 --dt 0.001 --duration 1000 --out " +
+            quote(out) + " >/dev/null 2>&1",
+        "[ -e " + quote(out + ".tmp") + " ]", "kill -" + sig + " $pid; wait $pid; exit $?");
+    ASSERT_TRUE(WIFEXITED(st)) << sig;
+    EXPECT_EQ(WEXITSTATUS(st), code) << sig << " (2: the .tmp file never appeared)";
+    EXPECT_FALSE(fs::exists(out + ".tmp")) << sig;
+    EXPECT_FALSE(fs::exists(out)) << sig;
+  }
 }
 
 // Reference: the session-8 code review. (1) The .tmp guard must leave an ignored signal ignored:

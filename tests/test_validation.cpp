@@ -186,6 +186,10 @@ TEST(Validate, BrokenInputsGiveOneLineErrors) {
   r = wavecat("calibrate --exclude cfd_speed --out " + quote(temp_path("never.toml")));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--exclude cfd_speed: unknown dataset"), std::string::npos) << r.err;
+  // Session 11: a dataset excluded twice is a typo for another one, as --set given twice is.
+  r = wavecat("calibrate --exclude cfd_thrust --exclude cfd_thrust --out " + quote(temp_path("never.toml")));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--exclude cfd_thrust: given twice"), std::string::npos) << r.err;
   r = wavecat("validate --holdout cfd");
   EXPECT_EQ(r.status, 2);
 }
@@ -208,6 +212,14 @@ TEST(Validate, ThresholdsFile) {
   }
   write_text(p, "cfd_velocity_mean_abs = -1\n");
   EXPECT_THROW(wavecat::load_thresholds(p), std::runtime_error);
+  // An empty (truncated) file is an error, not the built-in thresholds (session-11 review).
+  write_text(p, "# nothing\n");
+  try {
+    wavecat::load_thresholds(p);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p + ": sets no thresholds", 0), 0u) << e.what();
+  }
   std::remove(p.c_str());
 }
 

@@ -104,7 +104,7 @@ void set_regular_wave(double H, double L, const std::string& heading, CaseSpec& 
     throw std::invalid_argument("--wave-height = " + format_shortest(H) + ": must be a finite number >= 0 m (0 = still water)");
   if (!std::isfinite(L) || L < 0.5 || L > 1000.0)
     throw std::invalid_argument("--wavelength = " + format_shortest(L) + ": must be in [0.5, 1000] m");
-  cs.wave.height = H;
+  cs.wave.height = H + 0.0;  // -0 is 0 (it was echoed as "H = -0 m")
   cs.wave.wavelength = L;
   if (heading == "head") cs.wave.heading = Heading::Head;
   else if (heading == "following") cs.wave.heading = Heading::Following;

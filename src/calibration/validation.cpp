@@ -23,6 +23,8 @@ Thresholds load_thresholds(const std::string& path) {
   auto where = [&](const toml::node& n) {
     return path + ":" + std::to_string(n.source().begin.line) + ":" + std::to_string(n.source().begin.column);
   };
+  // An empty file is a mistake (a truncated copy), not "the built-in thresholds".
+  if (tbl.empty()) throw std::runtime_error(path + ": sets no thresholds (keys: cfd_velocity_mean_abs, ..., trends)");
   for (auto&& [k, n] : tbl) {
     const std::string key(k.str());
     if (key == "trends") {

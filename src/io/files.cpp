@@ -51,8 +51,11 @@ toml::table parse_toml_file(const std::string& path) {
 // alive together and end in any order (each saving and restoring "its" previous action, as
 // before, could restore the other's handler as the default and loop on the signal).
 namespace {
-constexpr int kCleanupSignals[3] = {SIGINT, SIGTERM, SIGHUP};
-struct sigaction g_saved[3];
+// Signals that end a process by default and that a user or a job controller sends (kill -USR1,
+// timeout --signal, a shell's pipe closing): each one cleans up before the process dies of it.
+constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM, SIGUSR1, SIGUSR2, SIGXCPU};
+constexpr int kNumCleanupSignals = static_cast<int>(sizeof kCleanupSignals / sizeof kCleanupSignals[0]);
+struct sigaction g_saved[kNumCleanupSignals];
 int g_users = 0;  // armed guards + notices (changed outside handlers only)
 
 char g_temp_path[4096];
@@ -78,7 +81,7 @@ extern "C" void cleanup_and_die(int sig) {
     char line[2048];
     std::size_t n = 0;
     auto put = [&](const char* s) { while (*s && n < sizeof line - 32) line[n++] = *s++; };
-    put("\n");  // off a progress bar's line
+    if (::isatty(2)) put("\n");  // off a progress bar's line (drawn on a terminal only)
     put(g_notice_head);
     n += put_decimal(line + n, g_notice_done.load(std::memory_order_relaxed));
     put(" of ");
@@ -88,7 +91,7 @@ extern "C" void cleanup_and_die(int sig) {
     [[maybe_unused]] const ssize_t w = ::write(2, line, n);  // async-signal-safe
   }
   // Then whatever the signal did before (normally: end the process).
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < kNumCleanupSignals; ++i)
     if (kCleanupSignals[i] == sig) sigaction(sig, &g_saved[i], nullptr);
   std::raise(sig);
 }
@@ -100,7 +103,7 @@ void acquire_handler() {
   struct sigaction sa {};
   sa.sa_handler = cleanup_and_die;
   sigemptyset(&sa.sa_mask);
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < kNumCleanupSignals; ++i) {
     sigaction(kCleanupSignals[i], nullptr, &g_saved[i]);
     if (g_saved[i].sa_handler != SIG_IGN) sigaction(kCleanupSignals[i], &sa, nullptr);
   }
@@ -109,7 +112,7 @@ void acquire_handler() {
 /// Last user gone: the saved dispositions back.
 void release_handler() {
   if (--g_users > 0) return;
-  for (int i = 0; i < 3; ++i) sigaction(kCleanupSignals[i], &g_saved[i], nullptr);
+  for (int i = 0; i < kNumCleanupSignals; ++i) sigaction(kCleanupSignals[i], &g_saved[i], nullptr);
 }
 }  // namespace
 

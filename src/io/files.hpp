@@ -84,9 +84,11 @@ class OutputFileLock {
   int fd_ = -1;
 };
 
-/// While alive, removes `path` if the process is ended by SIGINT, SIGTERM or SIGHUP (then dies of
-/// that signal as it would have), so an interrupted write leaves no temporary file behind (a
-/// killed 10,000 s simulate left a 2.4 GB run.csv.tmp). One path at a time; not copyable.
+/// While alive, removes `path` if the process is ended by SIGINT, SIGTERM, SIGHUP, SIGPIPE,
+/// SIGALRM, SIGUSR1, SIGUSR2 or SIGXCPU (then dies of that signal as it would have), so an
+/// interrupted write leaves no temporary file behind (a killed 10,000 s simulate left a 2.4 GB
+/// run.csv.tmp; SIGUSR1 and SIGALRM still left one until session 11). One path at a time; not
+/// copyable.
 class TempFileGuard {
  public:
   explicit TempFileGuard(const std::string& path);
@@ -98,7 +100,7 @@ class TempFileGuard {
   bool owns_ = false;
 };
 
-/// While alive, a SIGINT, SIGTERM or SIGHUP first writes one line to stderr,
+/// While alive, any of those signals first writes one line to stderr,
 ///   HEAD <done> of <total> TAIL
 /// (e.g. "wavecat sweep: interrupted after 135 of 1100 cases; ... --resume"), then the process
 /// dies of the signal as it would have. For long runs whose output is kept row by row: the user

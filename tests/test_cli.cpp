@@ -273,17 +273,90 @@ TEST(Cli, WholeFileOutputsKeepLinksDevicesAndModes) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
   EXPECT_NE(r.err.find("--out " + (d / "dir.csv").string() + ": is a directory"), std::string::npos) << r.err;
-  // A character device is written in place and stays a device.
+  // A dangling link creates its target and stays a link.
+  fs::create_symlink("new_target.csv", d / "dangling.csv");
+  r = wavecat(sim + quote((d / "dangling.csv").string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "dangling.csv")));
+  EXPECT_EQ(read_file((d / "new_target.csv").string()).rfind("# wavecat simulate:", 0), 0u);
+  fs::remove_all(d);
+}
+
+// A character device is written in place and stays a device (a private copy of /dev/null made
+// with mknod, never the real one; root only).
+TEST(Cli, ADeviceOutputIsWrittenInPlace) {
+  const fs::path d = temp_path("device_out");
+  fs::remove_all(d);
+  fs::create_directories(d);
   const std::string dev = (d / "null").string();
-  if (std::system(("mknod " + quote(dev) + " c 1 3 2>/dev/null").c_str()) == 0) {
-    for (const std::string& cmd : {sim + quote(dev),
-                                   "balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(dev)}) {
-      r = wavecat(cmd);
-      EXPECT_EQ(r.status, 0) << cmd << "\n" << r.err;
-      EXPECT_TRUE(fs::is_character_file(dev)) << cmd;
-    }
-    EXPECT_FALSE(fs::exists(dev + ".tmp"));
+  if (std::system(("mknod " + quote(dev) + " c 1 3 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "mknod needs root (CAP_MKNOD)";
+  for (const std::string& cmd : {"simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(dev),
+                                 "balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(dev),
+                                 "sweep --wave-height 0.2 --wavelength 8 --duration 20 --out " + quote(dev)}) {
+    const Result r = wavecat(cmd);
+    EXPECT_EQ(r.status, 0) << cmd << "\n" << r.err;
+    EXPECT_TRUE(fs::is_character_file(dev)) << cmd;
   }
+  EXPECT_FALSE(fs::exists(dev + ".tmp"));
+  // optimise reads its vessel file back: a device is refused before the search.
+  const Result r = wavecat("optimise --vary foil1.x=0.5:1.0 --wave-height 0.25 --wavelength 8 --max-evals 2 "
+                           "--duration 20 --out-vessel " + quote(dev));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--out-vessel " + dev + ": not a regular file"), std::string::npos) << r.err;
+  fs::remove_all(d);
+}
+
+// Reference: the session-11 code review. `--out /dev/stdout` with stdout redirected to a file
+// (`>> log.txt`) resolved /dev/stdout -> /proc/self/fd/1 -> log.txt and renamed the CSV over it:
+// the log's earlier contents were lost, and the summary printed afterwards went to the unlinked
+// old file. Now the descriptor is written in place: the log keeps its head, then the CSV, then
+// the summary. The same for a line-by-line output (sweep --out).
+TEST(Cli, OutToDevStdoutAppendsToTheRedirectedFile) {
+  const fs::path d = temp_path("stdout_out");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  for (const std::string& cmd : {std::string("simulate --wave-height 0.2 --wavelength 8 --duration 12"),
+                                 std::string("sweep --wave-height 0.2 --wavelength 8 --duration 20")}) {
+    const std::string log = (d / "log.txt").string();
+    { std::ofstream(log) << "precious\n"; }
+    const int st = std::system(("cd " + quote(d.string()) + " && " + quote(WAVECAT_BINARY) + " " + cmd +
+                                " --out /dev/stdout >> log.txt 2>err.txt").c_str());
+    ASSERT_TRUE(WIFEXITED(st)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(st), 0) << cmd << read_file((d / "err.txt").string());
+    const std::string text = read_file(log);
+    EXPECT_EQ(text.rfind("precious\n", 0), 0u) << cmd << "\n" << text.substr(0, 200);
+    const std::string head = cmd.rfind("simulate", 0) == 0 ? "# wavecat simulate:" : "# wavecat sweep:";
+    const auto csv = text.find(head), summary = text.find(cmd.rfind("simulate", 0) == 0 ? "wavecat simulate: H" : "wavecat sweep: 1 case");
+    EXPECT_NE(csv, std::string::npos) << cmd;
+    EXPECT_NE(summary, std::string::npos) << cmd << "\n" << text.substr(text.size() > 400 ? text.size() - 400 : 0);
+    EXPECT_LT(csv, summary) << cmd;
+  }
+  fs::remove_all(d);
+}
+
+// A read-only file is refused for a user who may not write it (the rename used to overwrite it).
+// CI runs as root, which may write any file, so the command runs as `nobody` through setpriv.
+TEST(Cli, AReadOnlyOutputIsRefusedForAUserWhoMayNotWriteIt) {
+  const fs::path d = temp_path("readonly_out");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const fs::path f = d / "ro.csv";
+  { std::ofstream(f) << "keep\n"; }
+  fs::permissions(f, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  std::string prefix;
+  if (::geteuid() == 0) {
+    if (std::system("command -v setpriv >/dev/null 2>&1") != 0) GTEST_SKIP() << "root without setpriv";
+    fs::permissions(d, fs::perms::all);  // nobody must reach the file (the refusal needs no write)
+    prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+  }
+  const int st = std::system((prefix + quote(WAVECAT_BINARY) + " simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " +
+                              quote(f.string()) + " >/dev/null 2>" + quote((d / "err.txt").string())).c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 1) << read_file((d / "err.txt").string());
+  EXPECT_NE(read_file((d / "err.txt").string()).find("cannot write file (Permission denied)"), std::string::npos)
+      << read_file((d / "err.txt").string());
+  EXPECT_EQ(read_file(f.string()), "keep\n");
   fs::remove_all(d);
 }
 
@@ -301,7 +374,7 @@ TEST(Cli, CalibrateRefusesToWriteOverItsInputsAndFailsBeforeFitting) {
                      quote((d / "data" / "cfd_velocity.csv").string()));
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
-  EXPECT_NE(r.err.find("the same file as a reference data file (--data)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the same file as a file of the reference data directory (--data)"), std::string::npos) << r.err;
   EXPECT_EQ(read_file((d / "data" / "cfd_velocity.csv").string()), table);
   // A report that is a directory: one line naming --report, before any forecast, and no
   // coefficients file either.
@@ -326,10 +399,13 @@ TEST(Cli, ErrorsNameTheCommandTheKindOfValueAndTheExactValue) {
   r = wavecat("--version");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("wavecat ", 0), 0u) << r.out;
-  r = wavecat("sweep --wave-height 0.2 --wavelength 8 --threads 1e3 --out x.csv");
+  r = wavecat("optimize --help");  // the alias is a command too
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = wavecat("sweep --wave-height 0.2 --wavelength 8 --threads 1e3 --out " + quote(temp_path("never.csv")));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--threads = 1e3: not an integer"), std::string::npos) << r.err;
   r = wavecat("forecast --wave-height 0.2 --wavelength 8 --dt abc");
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--dt = abc: not a number"), std::string::npos) << r.err;
   r = wavecat("forecast --wave-height 0.2 --wavelength 8 --tow-speed 10.0000001");
   EXPECT_EQ(r.status, 1);

@@ -263,7 +263,7 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(cfd_err("shipped (quasi-steady lift)"), 10.7, 1.0);
   // Switching off either fitted added-resistance term must make the speeds much worse: the fit
   // put them there for a reason (measured 71.6 % and 87.5 %; a variant switch that silently did
-  // nothing would leave the shipped 10.3 %).
+  // nothing would leave the shipped 10.7 %).
   EXPECT_GT(cfd_err("no empirical added resistance"), 40.0);
   EXPECT_GT(cfd_err("no Gerritsma-Beukelman added resistance"), 40.0);
   // The Michell wave making is ~0.3 N of ~48 N at these speeds: a small change either way.

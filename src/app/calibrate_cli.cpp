@@ -169,8 +169,8 @@ int run_validate(const ValidateOptions& o) {
   vo.fit_start = c;  // built-in defaults, as `calibrate` starts
   const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
   if (cf) {
+    vo.covariance = load_coefficient_covariance(*cf);  // first: a bad table is the only line
     load_parameter_file_warned(*cf, true, v, c);
-    vo.covariance = load_coefficient_covariance(*cf);
   }
   check_vessel_consistency(v);
   vo.eval = cfg.eval;
@@ -234,10 +234,12 @@ int run_validate(const ValidateOptions& o) {
     if (!fitted.empty()) {
       table += header("\nModel variants with their own fitted coefficients (calibration/variants/fitted/NAME.toml, written by\n"
                       "`wavecat calibrate --config calibration/variants/NAME.toml`): mean abs error per dataset\n");
+      Vessel v0;
+      Coefficients c0;
+      load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v0, c0);
       for (const std::string& f : fitted) {
-        Vessel vv;
-        Coefficients cv;
-        load_parameter_file(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, vv, cv);
+        Vessel vv = v0;
+        Coefficients cv = c0;
         load_parameter_file(f, true, vv, cv);
         table += row(std::filesystem::path(f).stem().string(), vv, cv);
       }

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -200,8 +201,28 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
   std::optional<TempFileGuard> guard;  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
   if (!target.in_place) guard.emplace(tmp);
-  std::ofstream f(tmp);
-  if (!f) throw std::runtime_error("--out " + out_path + ": cannot open for writing (" + std::strerror(errno) + ")");
+  // A regular file through its temporary; a device, pipe or descriptor (/dev/stdout) in place.
+  std::ofstream file;
+  std::FILE* raw = nullptr;
+  std::unique_ptr<StdioStreamBuf> raw_buf;
+  if (target.in_place) {
+    raw = open_in_place(target);
+    if (raw) raw_buf = std::make_unique<StdioStreamBuf>(raw);
+  } else {
+    file.open(tmp);
+  }
+  if (target.in_place ? raw == nullptr : !file)
+    throw std::runtime_error("--out " + out_path + ": cannot open for writing (" + std::strerror(errno) + ")");
+  std::ostream f(target.in_place ? static_cast<std::streambuf*>(raw_buf.get()) : file.rdbuf());
+  auto close_output = [&] {  // false if the last buffered bytes could not be written
+    if (!target.in_place) {
+      file.close();
+      return !file.fail();
+    }
+    std::FILE* r = raw;
+    raw = nullptr;
+    return r == nullptr || std::fclose(r) == 0;
+  };
   f << "# wavecat simulate: H=" << cs.wave.height << " m, lambda=" << cs.wave.wavelength
     << " m, heading=" << o.heading << ", theory=" << o.theory << ", dt=" << cs.run.dt << " s\n";
   f << "t_s,x_m,u_mps,z_m,theta_deg,phi1_deg,phi2_deg,T1_N,T2_N,R_hull_N,hinge1_fx_N,hinge1_fz_N,"
@@ -228,10 +249,9 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
       locked = e.what();
     }
     f.flush();
-    if (!f) throw std::runtime_error("--out " + out_path + ": write failed");
-    f.close();
+    if (!f || !close_output()) throw std::runtime_error("--out " + out_path + ": write failed");
   } catch (...) {
-    f.close();
+    close_output();
     if (!target.in_place) std::remove(tmp.c_str());
     throw;
   }
@@ -288,7 +308,7 @@ void require_distinct_files(CLI::App* sub) {
     const std::string dir = value_of("--data").empty() ? default_reference_dir() : value_of("--data");
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-      if (e.is_regular_file(ec)) all.emplace_back("a reference data file (--data)", e.path().string());
+      if (e.is_regular_file(ec)) all.emplace_back("a file of the reference data directory (--data)", e.path().string());
   }
   // Updating a file of the same kind in place is safe (read whole, then written through a
   // temporary file and renamed): calibrate --start c.toml --out c.toml, optimise --vessel v.toml
@@ -365,7 +385,7 @@ int run_cli(int argc, char** argv) {
     std::string names;
     bool known = false;
     for (const CLI::App* sub : subs) {
-      known = known || sub->get_name() == argv[1];
+      known = known || sub->check_name(argv[1]);  // names and aliases (optimize)
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
     if (!known) {

@@ -18,7 +18,7 @@ class CheckedLineWriter {
   /// (a file someone watches while it grows).
   CheckedLineWriter(std::string option, const std::string& path, bool append, bool flush_each_line)
       : option_(std::move(option)), path_(path), flush_each_line_(flush_each_line) {
-    f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
+    f_ = open_output_file(path, append);  // /dev/stdout: through the descriptor, not reopened
     if (!f_) {
       const int err = errno;
       require_output_directory(path, option_);  // a missing or non-directory parent, named

@@ -180,7 +180,9 @@ int cmd_optimise(const OptimiseOptions& o) {
   const OptimiseSpec spec = make_spec(o, vessel_path, coef_path);
   // A missing --out-vessel directory fails now, not after the whole optimisation.
   // (resolve_output also refuses a directory or a read-only file.)
-  if (!o.out_vessel.empty()) resolve_output(o.out_vessel, "--out-vessel");
+  // The vessel file is read back to check it reproduces the result: a device or pipe cannot be.
+  if (!o.out_vessel.empty() && resolve_output(o.out_vessel, "--out-vessel").in_place)
+    throw std::runtime_error("--out-vessel " + o.out_vessel + ": not a regular file (the written vessel is read back); give a file name");
 
   // Each sea state once, before the first evaluation and before any file is written: a wave
   // above the breaking limit is bad input, not eight designs "scored -100" and a history of

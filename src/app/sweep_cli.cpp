@@ -285,7 +285,7 @@ int cmd_sweep(const SweepOptions& o) {
                        [&](const std::string& a, const std::string& b) { return index(a) < index(b); });
       std::string text;
       for (const auto& l : lines) text += l + "\n";
-      write_file_atomically(o.out, text);
+      write_file_atomically(o.out, text, "--out");  // (a new inode: the lock stays on the old one for the last instants)
     }
   }
   bar.update(todo.size(), true);

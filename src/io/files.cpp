@@ -65,6 +65,7 @@ char g_notice_head[512], g_notice_tail[1024];
 std::atomic<std::size_t> g_notice_done{0};
 std::size_t g_notice_total = 0;
 volatile std::sig_atomic_t g_notice_armed = 0;
+volatile std::sig_atomic_t g_notice_tty = 0;  // stderr a terminal (isatty is not async-signal-safe)
 
 /// Decimal digits of n into buf (no terminator), returns the length; async-signal-safe.
 std::size_t put_decimal(char* buf, std::size_t n) {
@@ -81,7 +82,7 @@ extern "C" void cleanup_and_die(int sig) {
     char line[2048];
     std::size_t n = 0;
     auto put = [&](const char* s) { while (*s && n < sizeof line - 32) line[n++] = *s++; };
-    if (::isatty(2)) put("\n");  // off a progress bar's line (drawn on a terminal only)
+    if (g_notice_tty) put("\n");  // off a progress bar's line (drawn on a terminal only)
     put(g_notice_head);
     n += put_decimal(line + n, g_notice_done.load(std::memory_order_relaxed));
     put(" of ");
@@ -135,6 +136,7 @@ InterruptNotice::InterruptNotice(const std::string& head, std::size_t total, con
   std::memcpy(g_notice_head, head.c_str(), head.size() + 1);
   std::memcpy(g_notice_tail, tail.c_str(), tail.size() + 1);
   g_notice_total = total;
+  g_notice_tty = ::isatty(2) ? 1 : 0;
   g_notice_done.store(0);
   g_notice_armed = 1;
   owns_ = true;
@@ -149,9 +151,57 @@ InterruptNotice::~InterruptNotice() {
 
 void InterruptNotice::progress(std::size_t done) { g_notice_done.store(done, std::memory_order_relaxed); }
 
+namespace {
+
+/// The descriptor of this process that `p` names (/dev/stdin, /dev/stdout, /dev/stderr,
+/// /dev/fd/N, /proc/self/fd/N, /proc/<our pid>/fd/N), or -1.
+int descriptor_named(const std::string& p) {
+  if (p == "/dev/stdin") return 0;
+  if (p == "/dev/stdout") return 1;
+  if (p == "/dev/stderr") return 2;
+  for (const std::string& prefix : {std::string("/dev/fd/"), std::string("/proc/self/fd/"),
+                                    "/proc/" + std::to_string(::getpid()) + "/fd/"}) {
+    if (p.size() <= prefix.size() || p.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string n = p.substr(prefix.size());
+    if (n.size() > 6 || n.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(n);
+  }
+  return -1;
+}
+
+/// Follows `path` through symbolic links one hop at a time (at most 40, like the kernel) and
+/// stops early at a descriptor name; `fd` receives that descriptor, else -1.
+std::string follow_links(const std::string& path, int& fd) {
+  namespace fs = std::filesystem;
+  fs::path cur = path;
+  fd = -1;
+  for (int hop = 0; hop < 40; ++hop) {
+    if ((fd = descriptor_named(cur.lexically_normal().string())) >= 0) return cur.string();
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(cur, ec))) break;
+    const fs::path next = fs::read_symlink(cur, ec);
+    if (ec) break;
+    cur = next.is_absolute() ? next : (cur.parent_path() / next);
+  }
+  return cur.lexically_normal().string();
+}
+
+}  // namespace
+
 OutputFileLock::OutputFileLock(const std::string& option, const std::string& path) {
+  int named_fd = -1;
+  follow_links(path, named_fd);
+  if (named_fd >= 0) return;  // a descriptor (/dev/stdout): nothing to share, nothing to lock
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd_ < 0) return;  // the writer reports why it cannot write
+  // Only regular files: every `--out /dev/null` shares one inode, and two unrelated runs
+  // discarding their rows must not stop each other.
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    return;
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
   const int err = errno;
   ::close(fd_);
@@ -167,13 +217,11 @@ OutputFileLock::~OutputFileLock() {
 }
 
 OutputTarget resolve_output(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
   OutputTarget t;
-  t.path = path;
-  std::error_code ec;
-  if (fs::is_symlink(fs::symlink_status(path, ec)) && fs::exists(path, ec)) {
-    const fs::path target = fs::canonical(path, ec);
-    if (!ec) t.path = target.string();
+  t.path = follow_links(path, t.fd);
+  if (t.fd >= 0) {
+    t.in_place = true;
+    return t;
   }
   struct stat st {};
   if (::stat(t.path.c_str(), &st) != 0) {  // a new file: only its directory must be there
@@ -189,12 +237,38 @@ OutputTarget resolve_output(const std::string& path, const std::string& option) 
   if (::access(t.path.c_str(), W_OK) != 0)
     throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(errno) + ")");
   t.exists = true;
-  t.mode = st.st_mode & 07777;
+  t.mode = st.st_mode & 0777;  // not setuid/setgid bits onto a file someone else may own now
+  t.uid = st.st_uid;
+  t.gid = st.st_gid;
   return t;
 }
 
+std::FILE* open_in_place(const OutputTarget& target) {
+  if (target.fd < 0) return std::fopen(target.path.c_str(), "wb");
+  const int d = ::dup(target.fd);
+  if (d < 0) return nullptr;
+  std::FILE* f = ::fdopen(d, "wb");  // "w" on fdopen does not truncate
+  if (!f) ::close(d);
+  return f;
+}
+
+std::FILE* open_output_file(const std::string& path, bool append) {
+  int fd = -1;
+  follow_links(path, fd);
+  if (fd < 0) return std::fopen(path.c_str(), append ? "ab" : "wb");
+  OutputTarget t;
+  t.fd = fd;
+  t.in_place = true;
+  return open_in_place(t);
+}
+
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {
-  if (target.exists) ::chmod(tmp.c_str(), target.mode);  // best effort: the content matters more
+  if (target.exists) {  // best effort: the content matters more
+    ::chmod(tmp.c_str(), target.mode);
+    if (::geteuid() == 0 && ::chown(tmp.c_str(), target.uid, target.gid) != 0) {
+      // root replacing another user's file: it stays theirs if it can; else root's
+    }
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, target.path, ec);
   if (ec) {
@@ -203,59 +277,74 @@ void commit_temporary(const std::string& tmp, const OutputTarget& target, const 
   }
 }
 
+namespace {
+
+/// Writes `text` to the new file `tmp`; on failure removes it and throws "WHERE: cannot write
+/// file (reason)".
+void write_temporary(const std::string& tmp, const std::string& text, const std::string& what) {
+  errno = 0;
+  std::ofstream f(tmp, std::ios::binary);
+  f << text;
+  f.flush();
+  if (!f) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error(what + ": cannot write file" +
+                             (err ? std::string(" (") + std::strerror(err) + ")" : std::string()));
+  }
+}
+
+/// Writes `text` into an in-place target (device, FIFO, descriptor).
+void write_in_place(const OutputTarget& target, const std::string& text, const std::string& what) {
+  errno = 0;
+  std::FILE* f = open_in_place(target);
+  bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (f && std::fclose(f) != 0) ok = false;  // a full device fails here, at the flush
+  const int err = errno;
+  if (!ok) throw std::runtime_error(what + ": cannot write file (" + std::strerror(err ? err : EIO) + ")");
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& option) {
   const OutputTarget target = resolve_output(path, option);
-  if (target.in_place) {
-    errno = 0;
-    std::FILE* f = std::fopen(target.path.c_str(), "wb");
-    bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (f && std::fclose(f) != 0) ok = false;  // a full device fails here, at the flush
-    const int err = errno;
-    if (!ok)
-      throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(err ? err : EIO) + ")");
-    return;
-  }
+  if (target.in_place) return write_in_place(target, text, where(path, option));
   const std::string tmp = target.path + ".tmp";
   const TempFileGuard guard(tmp);
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) {
-      const int err = errno;
-      std::remove(tmp.c_str());
-      throw std::runtime_error(where(path, option) + ": cannot write file" +
-                               (err ? std::string(" (") + std::strerror(err) + ")" : std::string()));
-    }
-  }
+  write_temporary(tmp, text, where(path, option));
   commit_temporary(tmp, target, option);
 }
 
 void write_files_atomically(const std::vector<FileToWrite>& files) {
   std::vector<OutputTarget> targets;
   for (const FileToWrite& f : files) targets.push_back(resolve_output(f.path, f.option));
-  std::vector<std::string> temps;
-  auto remove_temps = [&] {
-    for (const std::string& t : temps) std::remove(t.c_str());
+  std::vector<std::string> temps(files.size());  // empty for in-place targets
+  auto remove_temps = [&](std::size_t from) {
+    for (std::size_t i = from; i < temps.size(); ++i)
+      if (!temps[i].empty()) std::remove(temps[i].c_str());
   };
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (targets[i].in_place) continue;
-    const std::string tmp = targets[i].path + ".tmp";
-    temps.push_back(tmp);
-    std::ofstream out(tmp, std::ios::binary);
-    out << files[i].text;
-    out.flush();
-    if (!out) {
-      remove_temps();
-      throw std::runtime_error(where(files[i].path, files[i].option) + ": cannot write file");
+    temps[i] = targets[i].path + ".tmp";
+    try {
+      write_temporary(temps[i], files[i].text, where(files[i].path, files[i].option));
+    } catch (...) {
+      remove_temps(0);
+      throw;
     }
   }
-  std::size_t k = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (temps[i].empty()) continue;
+    try {
+      commit_temporary(temps[i], targets[i], files[i].option);  // removes its own on failure
+    } catch (...) {
+      remove_temps(i + 1);
+      throw;
+    }
+  }
+  // Devices, FIFOs and descriptors (/dev/null, /dev/stdout) have no temporary: written last.
   for (std::size_t i = 0; i < files.size(); ++i)
-    if (!targets[i].in_place) commit_temporary(temps[k++], targets[i], files[i].option);
-  // Devices and FIFOs (/dev/null) have no temporary: written last, in place.
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (targets[i].in_place) write_file_atomically(files[i].path, files[i].text, files[i].option);
+    if (targets[i].in_place) write_in_place(targets[i], files[i].text, where(files[i].path, files[i].option));
 }
 
 void require_output_directory(const std::string& path, const std::string& option) {

@@ -2,6 +2,8 @@
 // File helpers shared by every reader and writer: TOML parsing with one-line FILE:LINE:COL
 // errors, and atomic writes (temporary file + rename, so no half-written output is left).
 #include <cstddef>
+#include <cstdio>
+#include <streambuf>
 #include <string>
 #include <vector>
 #include <toml++/toml.h>
@@ -18,36 +20,77 @@ toml::table parse_toml_file(const std::string& path);
 /// Where a whole-file output named `path` really goes. Regular files (new or existing) are
 /// written to a temporary beside them and renamed over them, so no half-written file is left;
 /// that rename must not turn something else into a plain file, so:
-///  * a symbolic link is followed (its target is replaced, the link stays);
-///  * an existing device, FIFO or socket (/dev/null, /dev/stdout, a pipe) is written in place
+///  * a symbolic link is followed hop by hop (its target is replaced, the link stays; a dangling
+///    link creates its target);
+///  * a descriptor of this process named as a file (/dev/stdout, /dev/stderr, /dev/fd/N,
+///    /proc/self/fd/N) is written in place through that descriptor (`fd`): not reopened, so a
+///    file the shell opened with `>>` keeps its contents and the later stdout lines follow;
+///  * an existing device, FIFO or socket (/dev/null, a named pipe) is written in place
 ///    (`in_place`): `simulate --out /dev/null` used to replace /dev/null itself;
 ///  * an existing directory, or a regular file this user may not write (mode 444), is refused:
-///    the rename needs only the directory's permission and silently overwrote such files.
+///    the rename needs only the directory's permission and silently overwrote such files. (As
+///    root, which may write any file, a read-only file is replaced like `cp` would, keeping its
+///    owner and mode.)
 /// Throws std::runtime_error "OPTION PATH: ..." for the refusals and for a missing directory.
 struct OutputTarget {
   std::string path;       ///< the file to replace or write (links resolved)
-  bool in_place = false;  ///< write into `path` directly (not a regular file)
-  bool exists = false;    ///< a regular file is there now (its permission bits are kept)
-  unsigned mode = 0;      ///< its permission bits
+  bool in_place = false;  ///< write into it directly (not a regular file, or a descriptor)
+  int fd = -1;            ///< in place through this descriptor of the process (else -1)
+  bool exists = false;    ///< a regular file is there now (its mode and owner are kept)
+  unsigned mode = 0;      ///< its permission bits (0777 part)
+  unsigned uid = 0, gid = 0;
 };
 OutputTarget resolve_output(const std::string& path, const std::string& option = "");
 
-/// Writes text to path.tmp and renames it over path (resolve_output: links followed, devices and
-/// FIFOs written in place, an existing file's permission bits kept); removes the temporary and
-/// throws std::runtime_error "PATH: cannot write file (...)" on any failure.
+/// Opens an in-place target (OutputTarget::in_place) for writing: a dup of its descriptor
+/// (fdopen: nothing truncated, the descriptor's offset shared), else fopen(path, "wb"). nullptr
+/// with errno set on failure. The caller fcloses it (which closes the dup only).
+std::FILE* open_in_place(const OutputTarget& target);
+
+/// fopen(path, append ? "ab" : "wb"), except that a descriptor named as a file (/dev/stdout, ...)
+/// is written through a dup of it rather than reopened (reopening truncates the file a shell
+/// redirected it to). For line-by-line outputs (sweep --out, optimise --history).
+std::FILE* open_output_file(const std::string& path, bool append);
+
+/// A std::streambuf writing to a C stream, for in-place outputs written with operator<<.
+class StdioStreamBuf : public std::streambuf {
+ public:
+  explicit StdioStreamBuf(std::FILE* f) : f_(f) {}
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    return std::fputc(traits_type::to_char_type(c), f_) == EOF ? traits_type::eof() : c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    return static_cast<std::streamsize>(std::fwrite(s, 1, static_cast<std::size_t>(n), f_));
+  }
+  int sync() override { return std::fflush(f_) == 0 ? 0 : -1; }
+
+ private:
+  std::FILE* f_;
+};
+
+/// Writes text to path.tmp and renames it over path (resolve_output: links followed, devices,
+/// FIFOs and descriptors written in place, an existing file's mode and owner kept); removes the
+/// temporary and throws std::runtime_error "OPTION PATH: cannot write file (...)" on any failure.
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& option = "");
 
 /// Writes several files as one output: every temporary is written first, and only when all of
-/// them are complete are they renamed into place, so a failure leaves none of them changed
-/// (calibrate's coefficients and report: a report directory that could not be written used to
-/// leave the new coefficients without their report). Each item: path, text, option for errors.
+/// them are complete are they renamed into place, in the given order, so a write failure (disk
+/// full, a directory that cannot take the temporary) leaves none of them changed (calibrate's
+/// coefficients and report: a report directory that could not be written used to leave the new
+/// coefficients without their report). A rename that fails after earlier ones succeeded leaves
+/// those in place (so give the least important file first) and removes the other temporaries.
+/// In-place targets (devices, descriptors) are written after the renames. Each item: path,
+/// text, option for errors.
 struct FileToWrite {
   std::string path, text, option;
 };
 void write_files_atomically(const std::vector<FileToWrite>& files);
 
 /// Moves a finished temporary (written for resolve_output(path)) into place: keeps the replaced
-/// file's permission bits and renames; removes the temporary and throws on failure.
+/// file's mode (and, as root, its owner) and renames; removes the temporary and throws on failure.
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option = "");
 
 /// Throws std::runtime_error "PATH: file not found", or "PATH: is a directory, not a file", unless

@@ -152,10 +152,10 @@ TEST(Validate, BrokenInputsGiveOneLineErrors) {
   write_text(cf, "[coef]\nform_factor = 0.3\n[sigma]\nform_factor = \"small\"\n");
   r = wavecat("validate --coefficients " + quote(cf));
   EXPECT_EQ(r.status, 1);
-  // The partial [coef] is warned about first (vessel_io.hpp); then the one-line error.
-  EXPECT_EQ(lines(r.err), 2) << r.err;
-  EXPECT_EQ(r.err.rfind("warning: " + cf + " does not set ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(cf + ":4:15:"), std::string::npos) << r.err;
+  // The bad table is the one line (since session 11 the covariance tables are checked before
+  // the partial [coef] would be warned about: the warning came first, as a second line).
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(cf + ":4:15: [sigma] form_factor must be a finite number > 0"), std::string::npos) << r.err;
   std::remove(cf.c_str());
 
   // Reference data: a copy of data/reference with one malformed number.

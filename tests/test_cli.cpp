@@ -349,6 +349,9 @@ TEST(Cli, AReadOnlyOutputIsRefusedForAUserWhoMayNotWriteIt) {
     if (std::system("command -v setpriv >/dev/null 2>&1") != 0) GTEST_SKIP() << "root without setpriv";
     fs::permissions(d, fs::perms::all);  // nobody must reach the file (the refusal needs no write)
     prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    // A checkout under /root (mode 700) is out of nobody's reach: nothing to test then.
+    if (std::system((prefix + quote(WAVECAT_BINARY) + " params >/dev/null 2>&1").c_str()) != 0)
+      GTEST_SKIP() << "nobody cannot run " << WAVECAT_BINARY << " or read its data files";
   }
   const int st = std::system((prefix + quote(WAVECAT_BINARY) + " simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " +
                               quote(f.string()) + " >/dev/null 2>" + quote((d / "err.txt").string())).c_str());

@@ -332,6 +332,15 @@ TEST(Cli, OutToDevStdoutAppendsToTheRedirectedFile) {
     EXPECT_NE(summary, std::string::npos) << cmd << "\n" << text.substr(text.size() > 400 ? text.size() - 400 : 0);
     EXPECT_LT(csv, summary) << cmd;
   }
+  // --resume reads and truncates its file: through /dev/stdout that would be the redirected log.
+  const std::string log = (d / "log.txt").string();
+  { std::ofstream(log) << "precious\n"; }
+  const int st = std::system(("cd " + quote(d.string()) + " && " + quote(WAVECAT_BINARY) +
+                              " sweep --wave-height 0.2 --wavelength 8 --duration 20 --resume --out /dev/stdout >> log.txt 2>err.txt").c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 1);
+  EXPECT_EQ(read_file(log), "precious\n");
+  EXPECT_NE(read_file((d / "err.txt").string()).find("--resume: --out /dev/stdout is not a regular file"), std::string::npos);
   fs::remove_all(d);
 }
 

@@ -183,6 +183,10 @@ int cmd_sweep(const SweepOptions& o) {
   std::vector<bool> done(cases.size(), false);
   ExistingOutput existing;
   if (o.resume) {
+    // --resume reads the file back and cuts its torn tail: a device, pipe or descriptor
+    // (/dev/stdout, whose reopening reaches whatever file the shell redirected) cannot be.
+    if (resolve_output(o.out, "--out").in_place)
+      throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
     // A file that is not a sweep's output (wrong --out) is refused rather than overwritten; a
     // sweep killed before its two header lines were complete left a prefix of them.
     if (std::ifstream head{o.out, std::ios::binary}) {

@@ -125,8 +125,8 @@ int run_calibrate(const CalibrateOptions& o) {
   if (same_file(out, report))
     throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
   FitResult r = calibrate(v, start, ref, cfg, fo);
-  // The report first: should the second rename fail, a new report stands beside the old
-  // coefficients (which still agree with each other's data hash), not new coefficients unexplained.
+  // The report first: should the second rename fail, a new report beside the old coefficients
+  // (which forecasts keep using) is the lesser harm than new coefficients without their report.
   write_files_atomically({{report, fit_report_text(r), "--report"}, {out, coefficients_file_text(r), "--out"}});
   std::printf("wavecat calibrate: %s after %d iterations, cost %.6g -> %.6g, %ld forecasts, %.1f s wall, %.1f s CPU\n",
               r.termination.c_str(), r.iterations, r.initial_cost, r.final_cost, r.forecasts, r.wall_time_s, r.cpu_time_s);

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -439,9 +440,15 @@ CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str()
       ->check(CLI::Validator(  // CLI11 wraps "-1" to 2^64 - 1 for an unsigned option
           [](std::string& v) {
-            return (!v.empty() && v.find_first_not_of("0123456789") == std::string::npos)
-                       ? std::string()
-                       : std::string("must be an integer >= 0, got '" + v + "'");
+            // Digits only, and at most 2^64 - 1: a longer number was clamped to 2^64 - 1 silently
+            // (and reported as a different seed than the one given).
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            const std::string max = std::to_string(std::numeric_limits<unsigned long>::max());
+            const std::size_t nz = std::min(v.find_first_not_of('0'), v.size());
+            const std::string sig = v.substr(nz);
+            const bool fits = sig.size() < max.size() || (sig.size() == max.size() && sig <= max);
+            return digits && fits ? std::string()
+                                  : std::string("must be an integer in [0, " + max + "], got '" + v + "'");
           },
           "", "SEED"));
   c->add_option("--out-vessel", o->out_vessel, "write the best design as a vessel file (forecast --vessel reads it)");

@@ -348,13 +348,13 @@ TEST(OptimiseCli, BadBoundsAreOneLineErrorsNamingTheOption) {
   const CliRun nowave = run_wavecat("optimise --vary foil1.x=0.2:1", d);
   EXPECT_EQ(nowave.rc, 1);
   EXPECT_NE(nowave.err.find("--wave-height"), std::string::npos);
-  fs::remove_all(d);
   // A seed beyond 2^64 - 1 was clamped to 2^64 - 1 without a word (session-11 input review);
   // like "-1" it is now a command-line error naming the range.
   const CliRun seed = run_wavecat("optimise --vary foil1.x=0.2:1 --seed 18446744073709551617" + wave, d);
   EXPECT_EQ(seed.rc, 2);
   EXPECT_NE(seed.err.find("--seed: must be an integer in [0, 18446744073709551615], got '18446744073709551617'"),
             std::string::npos) << seed.err;
+  fs::remove_all(d);
 }
 
 // ---- infeasible and diverging designs ---------------------------------------------------------

@@ -114,8 +114,11 @@ bool same_file(const std::string& a, const std::string& b);
 /// a --resume of a file still being written read a moving target). Throws std::runtime_error
 /// "OPTION PATH: another wavecat process is writing this file ...". A file that cannot be opened
 /// or locked (missing directory, a filesystem without locks) is left to the writer's own error:
-/// the lock guards against a second writer, it is not a precondition of writing. Released when
-/// destroyed or when the process ends (the kernel drops flock locks with the descriptor).
+/// the lock guards against a second writer, it is not a precondition of writing. Only regular
+/// files are locked: devices (every `--out /dev/null` shares one inode) and descriptors
+/// (/dev/stdout) are not. Create it after every check that can refuse the command, so a refused
+/// command leaves no empty file. Released when destroyed or when the process ends (the kernel
+/// drops flock locks with the descriptor).
 class OutputFileLock {
  public:
   OutputFileLock(const std::string& option, const std::string& path);

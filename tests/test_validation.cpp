@@ -203,23 +203,22 @@ TEST(Validate, ThresholdsFile) {
   EXPECT_DOUBLE_EQ(t.cfd_resistance_mean_abs, 0.15);
   EXPECT_TRUE(t.trends);
   const std::string p = temp_path("th.toml");
-  write_text(p, "cfd_velocity_mean_abs = 0.05\ntank_velocity = 0.05\n");
-  try {
-    wavecat::load_thresholds(p);
-    ADD_FAILURE();
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(p + ":2:17: unknown key 'tank_velocity'", 0), 0u) << e.what();
-  }
-  write_text(p, "cfd_velocity_mean_abs = -1\n");
-  EXPECT_THROW(wavecat::load_thresholds(p), std::runtime_error);
+  // The loader's error for a thresholds file with `text` ("" if it loads).
+  auto error_of = [&](const std::string& text) {
+    write_text(p, text);
+    try {
+      wavecat::load_thresholds(p);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string m = error_of("cfd_velocity_mean_abs = 0.05\ntank_velocity = 0.05\n");
+  EXPECT_EQ(m.rfind(p + ":2:17: unknown key 'tank_velocity'", 0), 0u) << m;
+  EXPECT_NE(error_of("cfd_velocity_mean_abs = -1\n"), "");
   // An empty (truncated) file is an error, not the built-in thresholds (session-11 review).
-  write_text(p, "# nothing\n");
-  try {
-    wavecat::load_thresholds(p);
-    ADD_FAILURE();
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(p + ": sets no thresholds", 0), 0u) << e.what();
-  }
+  m = error_of("# nothing\n");
+  EXPECT_EQ(m.rfind(p + ": sets no thresholds", 0), 0u) << m;
   std::remove(p.c_str());
 }
 

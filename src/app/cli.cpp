@@ -4,11 +4,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -197,28 +195,16 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   // Before the run: a missing directory, a directory or a read-only file is named now; a device
   // or FIFO (/dev/null, a pipe) is written in place, a link's target replaced (io/files.hpp).
   const OutputTarget target = resolve_output(out_path, "--out");
-  const std::string tmp = target.in_place ? target.path : target.path + ".tmp";
+  const std::string tmp = target.path + ".tmp";  // (regular files only)
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
   std::optional<TempFileGuard> guard;  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind
   if (!target.in_place) guard.emplace(tmp);
   // A regular file through its temporary; a device, pipe or descriptor (/dev/stdout) in place.
-  std::ofstream file;
-  std::FILE* raw = nullptr;
-  std::unique_ptr<StdioStreamBuf> raw_buf;
-  if (target.in_place) {
-    raw = open_in_place(target);
-    if (raw) raw_buf = std::make_unique<StdioStreamBuf>(raw);
-  } else {
-    file.open(tmp);
-  }
-  if (target.in_place ? raw == nullptr : !file)
-    throw std::runtime_error("--out " + out_path + ": cannot open for writing (" + std::strerror(errno) + ")");
-  std::ostream f(target.in_place ? static_cast<std::streambuf*>(raw_buf.get()) : file.rdbuf());
+  std::FILE* raw = target.in_place ? open_in_place(target) : std::fopen(tmp.c_str(), "wb");
+  if (!raw) throw std::runtime_error("--out " + out_path + ": cannot open for writing (" + std::strerror(errno) + ")");
+  StdioStreamBuf raw_buf(raw);
+  std::ostream f(&raw_buf);
   auto close_output = [&] {  // false if the last buffered bytes could not be written
-    if (!target.in_place) {
-      file.close();
-      return !file.fail();
-    }
     std::FILE* r = raw;
     raw = nullptr;
     return r == nullptr || std::fclose(r) == 0;

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -442,13 +443,13 @@ CLI::App* add_optimise_command(CLI::App& app, std::function<int()>& run) {
           [](std::string& v) {
             // Digits only, and at most 2^64 - 1: a longer number was clamped to 2^64 - 1 silently
             // (and reported as a different seed than the one given).
-            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
-            const std::string max = std::to_string(std::numeric_limits<unsigned long>::max());
-            const std::size_t nz = std::min(v.find_first_not_of('0'), v.size());
-            const std::string sig = v.substr(nz);
-            const bool fits = sig.size() < max.size() || (sig.size() == max.size() && sig <= max);
-            return digits && fits ? std::string()
-                                  : std::string("must be an integer in [0, " + max + "], got '" + v + "'");
+            unsigned long x = 0;
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+            const bool ok = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos &&
+                            ec == std::errc() && end == v.data() + v.size();
+            return ok ? std::string()
+                      : "must be an integer in [0, " + std::to_string(std::numeric_limits<unsigned long>::max()) +
+                            "], got '" + v + "'";
           },
           "", "SEED"));
   c->add_option("--out-vessel", o->out_vessel, "write the best design as a vessel file (forecast --vessel reads it)");

@@ -424,12 +424,11 @@ std::vector<std::string> fit_datasets(const std::string& fit, const std::vector<
   else if (fit == "tank") d = {"tank_velocity"};
   else if (fit == "all") d = {"cfd_velocity", "cfd_thrust", "cfd_resistance", "tank_velocity"};
   else throw std::invalid_argument("--fit = " + fit + ": must be cfd, tank or all");
-  for (std::size_t i = 0; i < exclude.size(); ++i) {
-    const std::string& e = exclude[i];
+  std::set<std::string> seen;
+  for (const auto& e : exclude) {
     if (!fit_dataset_names().count(e))
       throw std::invalid_argument("--exclude " + e + ": unknown dataset (cfd_velocity, cfd_thrust, cfd_resistance, tank_velocity)");
-    if (std::find(exclude.begin(), exclude.begin() + static_cast<std::ptrdiff_t>(i), e) != exclude.begin() + static_cast<std::ptrdiff_t>(i))
-      throw std::invalid_argument("--exclude " + e + ": given twice");
+    if (!seen.insert(e).second) throw std::invalid_argument("--exclude " + e + ": given twice");
     d.erase(std::remove(d.begin(), d.end(), e), d.end());
   }
   if (d.empty()) throw std::invalid_argument("no dataset left to fit (check --fit and --exclude)");

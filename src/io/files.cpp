@@ -243,23 +243,25 @@ OutputTarget resolve_output(const std::string& path, const std::string& option) 
   return t;
 }
 
-std::FILE* open_in_place(const OutputTarget& target) {
-  if (target.fd < 0) return std::fopen(target.path.c_str(), "wb");
-  const int d = ::dup(target.fd);
+namespace {
+/// A C stream on a dup of descriptor `fd` ("w" on fdopen does not truncate), or nullptr.
+std::FILE* stream_on_descriptor(int fd) {
+  const int d = ::dup(fd);
   if (d < 0) return nullptr;
-  std::FILE* f = ::fdopen(d, "wb");  // "w" on fdopen does not truncate
+  std::FILE* f = ::fdopen(d, "wb");
   if (!f) ::close(d);
   return f;
+}
+}  // namespace
+
+std::FILE* open_in_place(const OutputTarget& target) {
+  return target.fd >= 0 ? stream_on_descriptor(target.fd) : std::fopen(target.path.c_str(), "wb");
 }
 
 std::FILE* open_output_file(const std::string& path, bool append) {
   int fd = -1;
   follow_links(path, fd);
-  if (fd < 0) return std::fopen(path.c_str(), append ? "ab" : "wb");
-  OutputTarget t;
-  t.fd = fd;
-  t.in_place = true;
-  return open_in_place(t);
+  return fd >= 0 ? stream_on_descriptor(fd) : std::fopen(path.c_str(), append ? "ab" : "wb");
 }
 
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {

@@ -24,7 +24,10 @@ wavecat_install_packages() {
 }
 
 wavecat_build() {
-  if [ ! -f "$WAVECAT_BUILD/CMakeCache.txt" ]; then
+  # Configure when there is no build system yet. A configure that failed (run before the packages
+  # were installed, say) leaves a CMakeCache.txt without a Makefile; it is configured again, which
+  # re-searches the packages it had not found.
+  if [ ! -f "$WAVECAT_BUILD/CMakeCache.txt" ] || { [ ! -f "$WAVECAT_BUILD/Makefile" ] && [ ! -f "$WAVECAT_BUILD/build.ninja" ]; }; then
     cmake -S "$WAVECAT_ROOT" -B "$WAVECAT_BUILD" -DCMAKE_BUILD_TYPE=Release >&2
   fi
   cmake --build "$WAVECAT_BUILD" -j"$(nproc)" >&2

@@ -26,10 +26,11 @@ ForecastResult forecast(const CaseSpec& spec) {
     coarse.average_periods = 1;
     coarse.observer = nullptr;
     State mid;
-    const Summary a = run(m, rest_state(m), coarse, &mid);
+    TandemWake wake;  // the bow foils' wake, when that variant is on, carried into the fine phase
+    const Summary a = run(m, rest_state(m), coarse, &mid, &wake);
     RunOptions fine = spec.run;
     fine.duration = spec.run.duration - a.simulated_time;  // >= reserve
-    r.summary = run(m, mid, fine);
+    r.summary = run(m, mid, fine, nullptr, &wake);
     r.summary.steps += a.steps;
     r.summary.rhs_evaluations += a.rhs_evaluations;
     r.summary.simulated_time += a.simulated_time;

@@ -70,7 +70,8 @@ struct RK4Work {
 
 }  // namespace
 
-Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state) {
+Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state,
+            TandemWake* wake) {
   auto g10 = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.10g", x);
@@ -112,8 +113,34 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       throw SimulationDiverged(st.t, "singular or non-finite equations of motion");
   };
 
+  // The bow foils' wake at the stern foils (hydro/tandem_wake.hpp), when that variant is on: the
+  // induced velocity is set from the wake before each step's first evaluation, and the bow foils'
+  // state after it is recorded.
+  TandemWake::Params wake_params;
+  wake_params.span = m.vessel.foil[0].span;
+  wake_params.spacing = 0.25 * m.foils[0].chord;
+  wake_params.core_radius = 0.25 * m.foils[0].chord;
+  TandemWake local_wake(wake_params);
+  if (wake && wake->empty()) *wake = TandemWake(wake_params);
+  TandemWake* const wk = m.coef.foil_tandem_wake > 0.0 ? (wake ? wake : &local_wake) : nullptr;
+  auto set_wake_velocity = [&](State& st) {
+    if (!wk) return;
+    const FoilBody& fb = m.foils[1];
+    const double th = st.q[8];
+    wk->prune(st.q[6]);
+    wk->induced(st.q[6] + std::cos(th) * fb.x_threequarter, st.q[7] - std::sin(th) * fb.x_threequarter,
+                st.wake_u, st.wake_w);
+  };
+  auto record_wake = [&](const Outputs& o) {
+    if (wk)
+      wk->update(o.trailing_edge[0][0], o.trailing_edge[0][1], o.quarter_chord[0][0],
+                 o.quarter_chord[0][1], o.circulation[0]);
+  };
+
   sum.constraint_residual_max = m.system.residual(s.q).cwiseAbs().maxCoeff();
+  set_wake_velocity(s);
   rhs(s, w.a1, w.r1, &out);
+  record_wake(out);
   Sample prev = sample_of(s, out);
   double psi_prev = phase(s);
   double next_boundary = two_pi * (std::floor(psi_prev / two_pi) + 1.0);
@@ -225,7 +252,9 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (std::abs(s.q[1] - z0) > 3.0)
       throw SimulationDiverged(s.t, "hull heave beyond 3 m from rest");
 
+    set_wake_velocity(s);
     rhs(s, w.a1, w.r1, &out);  // derivative for the next step, and the outputs at this state
+    record_wake(out);
     for (int i = 0; i < 2; ++i) {
       if (std::abs(out.phi[i]) > m.foils[i].stop_angle + 0.5)
         throw SimulationDiverged(s.t, "foil" + std::to_string(i + 1) + " hinge angle " +

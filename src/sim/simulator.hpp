@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hydro/tandem_wake.hpp"
 #include "sim/model.hpp"
 #include "sim/state.hpp"
 
@@ -99,7 +100,10 @@ struct Summary {
 /// Runs from `initial` (normally rest_state(model)) for up to opt.duration seconds after
 /// initial.t. Throws SimulationDiverged, WaveLocked (no encounter period for the last ten wave
 /// periods and three times the longest completed one). `final_state` (optional) receives the last state.
-Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state = nullptr);
+/// `wake` (optional) carries the bow foils' wake (Coefficients::foil_tandem_wake > 0) from one
+/// run into the next (the forecast's warm start); without it a run starts with no wake.
+Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state = nullptr,
+            TandemWake* wake = nullptr);
 
 /// The vessel at rest in its static equilibrium, at x = 0, t = 0.
 State rest_state(const Model& m);

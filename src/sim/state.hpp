@@ -22,6 +22,10 @@ struct State {
   /// SeparationLag), then the vortex-lift model's lagged lift deficits [foil1 y, foil2 y]
   /// (hydro/foil.hpp VortexLift).
   VecAero aero = (VecAero() << 0, 0, 0, 0, 1, 1, 0, 0, 0, 0).finished();
+  /// Velocity induced by the bow foils' wake at the stern foils' 3/4-chord point, m/s, earth
+  /// frame (hydro/tandem_wake.hpp; zero unless Coefficients::foil_tandem_wake > 0). An input set
+  /// by the simulator once per step from the wake it records, held through the step's stages.
+  double wake_u = 0, wake_w = 0;
 };
 
 /// Quantities reported at one instant (for the time history and the averages).
@@ -38,6 +42,11 @@ struct Outputs {
   double hinge_force[2][2] = {};  ///< force of the hull on each foil pair (x, z), N
   double phi[2] = {0, 0};         ///< hinge angles, rad (+ = foil nose down relative to hull)
   double alpha[2] = {0, 0};       ///< foil angle of attack at 3/4 chord, rad
+  /// Bound circulation per unit span of each foil pair, m^2/s (+ counter-clockwise in the x-z
+  /// plane: lift up for water flowing aft), its trailing edge and quarter chord (earth x, z, m);
+  /// filled only when Coefficients::foil_tandem_wake > 0 (the wake records pair #1's).
+  double circulation[2] = {0, 0};
+  double trailing_edge[2][2] = {}, quarter_chord[2][2] = {};
   double eta_cg = 0;              ///< wave elevation at the hull CG's x, m
   double encounter_omega = 0;     ///< rad/s
 };

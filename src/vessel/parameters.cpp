@@ -71,6 +71,8 @@ std::vector<ParamInfo> build_table() {
   coef("foil_stall_lag", 1.0, 20.0, "separation-point time constant T_f of the dynamic stall model, semi-chords", [](Coefficients& c) -> double& { return c.foil_stall_lag; });
   coef("foil_vortex_lift", 0.0, 3.0, "scale of the leading-edge-vortex lift of dynamic stall (0 = off, 1 = Leishman-Beddoes-like; hydro/foil.hpp VortexLift)", [](Coefficients& c) -> double& { return c.foil_vortex_lift; });
   t.back().later_switch = true;
+  coef("foil_tandem_wake", 0.0, 2.0, "scale of the bow foils' wake velocity at the stern foils (0 = off, 1 = free vortex wake; hydro/tandem_wake.hpp)", [](Coefficients& c) -> double& { return c.foil_tandem_wake; });
+  t.back().later_switch = true;
   coef("hull_added_mass", 0.2, 3.0, "multiplier on Lewis-form strip heave added mass", [](Coefficients& c) -> double& { return c.hull_added_mass; });
   coef("hull_radiation_damping", 0.0, 20.0, "multiplier on 2-D strip radiation damping", [](Coefficients& c) -> double& { return c.hull_radiation_damping; });
   coef("hull_viscous_heave", 0.0, 10.0, "quadratic heave drag coefficient on the waterline breadth", [](Coefficients& c) -> double& { return c.hull_viscous_heave; });

@@ -79,6 +79,9 @@ struct Coefficients {
   /// Scale of the leading-edge-vortex lift of dynamic stall (hydro/foil.hpp VortexLift): 0 = off
   /// (the shipped quasi-steady model), 1 = the Leishman-Beddoes-like vortex lift, -
   double foil_vortex_lift = 0.0;
+  /// Scale of the velocity the bow foils' wake induces at the stern foils (hydro/tandem_wake.hpp):
+  /// 0 = off (the shipped model: each foil in undisturbed waves), 1 = the free vortex wake, -
+  double foil_tandem_wake = 0.0;
   double hull_added_mass = 1.0;         ///< multiplier on Lewis-form heave added mass, -
   double hull_radiation_damping = 1.0;  ///< multiplier on 2-D strip radiation damping, -
   double hull_viscous_heave = 0.5;      ///< quadratic heave drag coefficient C_D on the waterline breadth, -

@@ -1,0 +1,120 @@
+// The bow foils' wake at the stern foils (hydro/tandem_wake.hpp): the vortex-ring wake against
+// closed-form Biot-Savart results.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hydro/tandem_wake.hpp"
+#include "sim/dynamics.hpp"
+#include "sim/forecast.hpp"
+#include "sim/model.hpp"
+#include "vessel/vessel_io.hpp"
+
+namespace wavecat {
+namespace {
+
+TandemWake::Params params(double core) {
+  TandemWake::Params p;
+  p.span = 1.1;
+  p.spacing = 0.02;
+  p.core_radius = core;
+  p.reach = 200.0;
+  p.max_elements = 100000;
+  return p;
+}
+
+// A foil with constant lift sailing at constant speed leaves a horseshoe vortex: trailing legs at
+// y = +-b/2 from far behind up to the foil and the bound vortex. At a point of the wake plane a
+// distance d behind the foil, Biot-Savart gives the downwash
+//   w = -G / (4 pi h) * 2 (1 + d / sqrt(d^2 + h^2)) - G / (4 pi d) * 2 h / sqrt(d^2 + h^2),
+// h = b / 2 (legs, then bound vortex; the starting vortex is 100 m away).
+TEST(TandemWake, ASteadyLiftLeavesTheHorseshoeDownwashBehindTheFoil) {
+  TandemWake wake(params(0.0));
+  const double G = 0.4, d = 3.0, h = 0.55;
+  double x = 0.0;
+  for (int k = 0; k <= 5000; ++k) {  // the foil sails 100 m toward +x
+    x = 0.02 * k;
+    wake.update(x, -0.75, x + 0.36, -0.75, G);
+  }
+  double u = 0, w = 0;
+  wake.induced(x - d, -0.75, u, w);
+  const double r = std::sqrt(d * d + h * h);
+  const double expected = -G / (4 * M_PI * h) * 2 * (1 + d / r) - G / (4 * M_PI * d) * 2 * h / r;
+  // d is measured from the trailing edge, where the legs start; the bound vortex sits 0.36 m
+  // further ahead, which moves the bound-vortex term by ~1e-3 G: hence the tolerance.
+  EXPECT_NEAR(w, expected, 2e-3 * G);
+  EXPECT_LT(w, 0.0);  // lift up leaves a downwash
+  EXPECT_NEAR(u, 0.0, 1e-6);
+}
+
+// Kelvin: a foil whose circulation changes sheds the difference; with constant circulation in
+// the past and no lift now, the sheet behind is a vortex ring pair, and the far field of a wake
+// dies out: 20 m ahead of everything the induced velocity is below 1e-4 of that near the wake.
+TEST(TandemWake, InducedVelocityDecaysFarFromTheWake) {
+  TandemWake wake(params(0.12));
+  for (int k = 0; k <= 500; ++k) {
+    const double x = 0.02 * k;
+    wake.update(x, 0.0, x + 0.36, 0.0, 0.5 * std::sin(0.3 * k));
+  }
+  double u0 = 0, w0 = 0, u1 = 0, w1 = 0;
+  wake.induced(5.0, 0.0, u0, w0);
+  wake.induced(40.0, 0.0, u1, w1);
+  EXPECT_GT(std::hypot(u0, w0), 1e-3);
+  EXPECT_LT(std::hypot(u1, w1), 1e-4 * std::hypot(u0, w0) + 1e-9);
+}
+
+// The core keeps a point on a shed vortex finite: the induced velocity at the vortex itself is 0
+// by symmetry and bounded next to it (without a core 1/r).
+TEST(TandemWake, TheVortexCoreKeepsTheVelocityFinite) {
+  TandemWake wake(params(0.12));
+  wake.update(0.0, 0.0, 0.0, 0.0, 0.0);
+  wake.update(1.0, 0.0, 1.36, 0.0, 1.0);  // one ring 0..1 m of G = 1, bound vortex at 1.36 m
+  double u = 0, w = 0;
+  wake.induced(0.0, 0.001, u, w);  // 1 mm above the starting vortex
+  EXPECT_LT(std::hypot(u, w), 1.0 / (2 * M_PI * 0.12));
+}
+
+// The circulation the simulator records for the bow foils has the sign of their lift: sailing
+// forward at 1 m/s in still water with the bow foils 5 deg nose up (hinge angle -5 deg), the
+// lift is up and G = L' / (rho U) > 0, close to lifting-line theory's 1/2 c U a alpha with the
+// finite-span slope a = 2 pi AR / (AR + 2) (AR = 2.3: 3.36 /rad) times the calibrated factor.
+TEST(TandemWake, TheRecordedCirculationHasTheSignAndSizeOfTheLift) {
+  Vessel v;
+  Coefficients c;
+  load_parameter_file(default_vessel_path(), false, v, c);
+  c.foil_tandem_wake = 1.0;
+  const Model m = build_model(v, c, WaveSpec{});
+  State s = assemble_state(m, 0.0, m.rest_z, 0.0, -5.0 * M_PI / 180.0, 0.0);
+  for (int b = 0; b < 3; ++b) s.qd[3 * b] = 1.0;
+  Vec9 qdd;
+  Vec4 lam;
+  Outputs out;
+  ASSERT_TRUE(evaluate(m, s, qdd, lam, &out));
+  const double AR = v.foil[0].span / v.foil[0].chord;
+  const double lifting_line = 0.5 * v.foil[0].chord * 1.0 * (2 * M_PI * AR / (AR + 2)) *
+                              c.foil_lift_slope * (5.0 * M_PI / 180.0);
+  EXPECT_GT(out.circulation[0], 0.0);
+  EXPECT_NEAR(out.circulation[0], lifting_line, 0.25 * lifting_line);
+  EXPECT_NEAR(out.circulation[1], 0.0, 1e-3 * lifting_line);  // stern foils at zero incidence
+  // The trailing edge lies 3/4 chord behind the quarter chord.
+  EXPECT_NEAR(out.quarter_chord[0][0] - out.trailing_edge[0][0], 0.75 * v.foil[0].chord, 0.01);
+}
+
+// The variant off leaves the shipped model untouched, and on it is deterministic and changes
+// the answer (the wake is physics, not a no-op): 0.25 m / 8 m, shipped calibration.
+TEST(TandemWake, TheVariantChangesTheForecastAndRepeatsBitForBit) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.25;
+  cs.wave.wavelength = 8.0;
+  const double off = forecast(cs).summary.velocity_mean;
+  cs.coef.foil_tandem_wake = 1.0;
+  const Summary a = forecast(cs).summary, b = forecast(cs).summary;
+  EXPECT_EQ(a.velocity_mean, b.velocity_mean);
+  EXPECT_EQ(a.thrust_mean[1], b.thrust_mean[1]);
+  EXPECT_GT(std::abs(a.velocity_mean - off), 0.01 * off);
+}
+
+}  // namespace
+}  // namespace wavecat

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "support/cli_test_support.hpp"
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -360,20 +363,20 @@ TEST(Cli, WholeFileOutputsKeepLinksDevicesAndModes) {
   fs::create_directories(d);
   const std::string sim = "simulate --wave-height 0.2 --wavelength 8 --duration 12 --out ";
   // A link: its target gets the history, the link stays a link.
-  { std::ofstream(d / "target.csv") << "old\n"; }
+  { std::ofstream(d / "target.csv") << "# wavecat simulate: an older run\n"; }
   fs::create_symlink("target.csv", d / "link.csv");
   Result r = wavecat(sim + quote((d / "link.csv").string()));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "link.csv")));
   EXPECT_EQ(read_file((d / "target.csv").string()).rfind("# wavecat simulate:", 0), 0u);
   // An existing file's permission bits survive the replacement (balance --out, simulate --out).
-  { std::ofstream(d / "mode.csv") << "old\n"; }
+  { std::ofstream(d / "mode.csv") << "# wavecat balance: an older run\n"; }
   fs::permissions(d / "mode.csv", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
   r = wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0.5,0.6 --out " + quote((d / "mode.csv").string()));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(fs::status(d / "mode.csv").permissions() & fs::perms::all,
             fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
-  EXPECT_NE(read_file((d / "mode.csv").string()), "old\n");  // and it was replaced
+  EXPECT_NE(read_file((d / "mode.csv").string()), "# wavecat balance: an older run\n");  // and it was replaced
   // A directory is refused at once, naming the option.
   fs::create_directories(d / "dir.csv");
   r = wavecat(sim + quote((d / "dir.csv").string()));
@@ -759,6 +762,74 @@ TEST(Cli, SignalGuardKeepsIgnoredSignalsIgnored) {
   // 0: alive after SIGHUP; 1: died of it; 2: its .tmp file never appeared (nothing checked).
   EXPECT_EQ(WEXITSTATUS(st), 0) << "1: the run died of an ignored SIGHUP; 2: no .tmp file";
   EXPECT_FALSE(fs::exists(out + ".tmp"));
+}
+
+// Reference: the session-13 input audit. Every command wrote over any existing file it was
+// given: `sweep --out data/reference/cfd_velocity.csv`, `balance --out calibration/thresholds.toml`,
+// `calibrate --report calibration/coefficients.toml` (every later forecast then failed to parse
+// it), `simulate --out` over a source file or the program itself. Now an existing file is
+// replaced only when wavecat wrote it (its first line), and a file another process holds the
+// output lock on (a running sweep) is not replaced at all.
+TEST(Cli, OutputsReplaceOnlyFilesWavecatWrote) {
+  const fs::path d = temp_path("foreign");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string foreign = "# Source: Table 11 of the paper\nH_m,lambda_m,V_C_mps\n0.25,8,0.69\n";
+  const std::string csv = (d / "table.csv").string(), toml = (d / "thresholds.toml").string();
+  { std::ofstream(csv) << foreign; }
+  { std::ofstream(toml) << foreign; }
+  for (const std::string& cmd :
+       {"simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(csv),
+        "sweep --wave-height 0.2 --wavelength 8 --duration 20 --out " + quote(csv),
+        "balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(csv),
+        "optimise --vary foil1.x=0.4:0.6 --wave-height 0.2 --wavelength 8 --max-evals 2 --history " + quote(csv),
+        "optimise --vary foil1.x=0.4:0.6 --wave-height 0.2 --wavelength 8 --max-evals 2 --out-vessel " + quote(toml),
+        "calibrate --out " + quote((d / "c.toml").string()) + " --report " + quote(toml)}) {
+    const Result r = wavecat(cmd);
+    EXPECT_EQ(r.status, 1) << cmd;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("is not a wavecat output"), std::string::npos) << cmd << ": " << r.err;
+  }
+  EXPECT_EQ(read_file(csv), foreign);
+  EXPECT_EQ(read_file(toml), foreign);
+  EXPECT_FALSE(fs::exists(d / "c.toml"));
+  // A file being written by another process under its output lock (a running sweep) is left
+  // alone by a whole-file writer too (simulate replaced a running sweep's rows).
+  const std::string locked = (d / "sweep.csv").string();
+  { std::ofstream(locked) << "# wavecat sweep: running\n"; }
+  const int fd = ::open(locked.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  const pid_t child = ::fork();
+  if (child == 0) {  // another process holds the lock, as a running sweep does
+    ::flock(fd, LOCK_EX);
+    ::sleep(30);
+    ::_exit(0);
+  }
+  ::close(fd);
+  ::usleep(200000);
+  const Result r = wavecat("simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(locked));
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("another wavecat process is writing this file"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(locked), "# wavecat sweep: running\n");
+  fs::remove_all(d);
+}
+
+// Reference: the session-13 input audit: `forecast --json > /dev/full` and `params > /dev/full`
+// exited 0 with nothing written. A full disk behind stdout is now an error (exit 1, one line).
+TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string err = temp_path("full_err.txt");
+  for (const std::string cmd : {"forecast --wave-height 0.25 --wavelength 8 --json --no-band", "params"}) {
+    const int st = std::system((quote(WAVECAT_BINARY) + " " + cmd + " > /dev/full 2> " + quote(err)).c_str());
+    ASSERT_TRUE(WIFEXITED(st)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(st), 1) << cmd;
+    const std::string text = read_file(err);
+    EXPECT_EQ(lines_of(text).size(), 1u) << text;
+    EXPECT_NE(text.find("cannot write to standard output"), std::string::npos) << text;
+  }
+  fs::remove(err);
 }
 
 TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {

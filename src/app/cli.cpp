@@ -473,16 +473,26 @@ int run_cli(int argc, char** argv) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 2;
   }
+  // What a command printed must have reached standard output: `forecast --json > /dev/full`
+  // exited 0 with nothing written (session-13 audit). The stream's error shows only when its
+  // buffer is flushed, so flush and check once the command is done.
+  auto checked_stdout = [](int rc) {
+    std::cout.flush();
+    const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+    if (!failed) return rc;
+    std::cerr << "wavecat: error: cannot write to standard output (" << std::strerror(errno ? errno : EIO) << ")\n";
+    return rc != 0 ? rc : 1;
+  };
   try {
     for (CLI::App* sub : app.get_subcommands()) require_distinct_files(sub);
-    if (*f) return cmd_forecast(fo);
-    if (*s) return cmd_simulate(so, sim_out);
-    if (*p) return cmd_params(params_json, po);
-    if (*sw) return run_sweep();
-    if (*cal) return run_calibrate();
-    if (*val) return run_validate();
-    if (*opt) return run_optimise();
-    if (*bal) return run_balance();
+    if (*f) return checked_stdout(cmd_forecast(fo));
+    if (*s) return checked_stdout(cmd_simulate(so, sim_out));
+    if (*p) return checked_stdout(cmd_params(params_json, po));
+    if (*sw) return checked_stdout(run_sweep());
+    if (*cal) return checked_stdout(run_calibrate());
+    if (*val) return checked_stdout(run_validate());
+    if (*opt) return checked_stdout(run_optimise());
+    if (*bal) return checked_stdout(run_balance());
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 3;

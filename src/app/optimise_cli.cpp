@@ -183,6 +183,9 @@ int cmd_optimise(const OptimiseOptions& o) {
   // A missing --out-vessel directory fails now, not after the whole optimisation.
   // (resolve_output also refuses a directory or a read-only file.)
   // The vessel file is read back to check it reproduces the result: a device or pipe cannot be.
+  // `--vessel F --out-vessel F` updates the user's vessel file in place, as asked; any other
+  // existing file must be one wavecat wrote (io/files.hpp resolve_output).
+  if (!o.out_vessel.empty() && same_file(o.out_vessel, vessel_path)) permit_replacing(o.out_vessel);
   if (!o.out_vessel.empty() && resolve_output(o.out_vessel, "--out-vessel").in_place)
     throw std::runtime_error("--out-vessel " + o.out_vessel + ": not a regular file (the written vessel is read back); give a file name");
 
@@ -205,6 +208,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   std::unique_ptr<CheckedLineWriter> hist;
   std::unique_ptr<OutputFileLock> hist_lock;  // one writer per history file (io/files.hpp)
   if (!o.history.empty()) {
+    resolve_output(o.history, "--history");  // not over a file wavecat did not write (io/files.hpp)
     hist_lock = std::make_unique<OutputFileLock>("--history", o.history);
     hist = std::make_unique<CheckedLineWriter>("--history", o.history, false, true);  // watchable
     hist->line("# wavecat optimise: " + command_summary(o, spec, vessel_path, coef_path));

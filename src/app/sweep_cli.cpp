@@ -175,20 +175,13 @@ int cmd_sweep(const SweepOptions& o) {
   const std::vector<std::string> columns = csv_columns(spec);
   const std::string fingerprint = sweep_fingerprint(spec, cases);
 
-  // One writer per output file: a second sweep (or a --resume while the first still runs) on
-  // the same --out stops here instead of interleaving rows (io/files.hpp OutputFileLock).
-  const OutputFileLock out_lock("--out", o.out);
-
-  // Resume: keep the complete rows of a matching file, drop a torn tail.
-  std::vector<bool> done(cases.size(), false);
-  ExistingOutput existing;
+  // --resume of a file that is not a sweep's output (wrong --out) is refused rather than
+  // overwritten; a sweep killed before its two header lines were complete left a prefix of them.
+  // --resume reads the file back and cuts its torn tail: a device, pipe or descriptor
+  // (/dev/stdout, whose reopening reaches whatever file the shell redirected) cannot be.
+  if (o.resume && resolve_output(o.out, "--out", false).in_place)
+    throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
   if (o.resume) {
-    // --resume reads the file back and cuts its torn tail: a device, pipe or descriptor
-    // (/dev/stdout, whose reopening reaches whatever file the shell redirected) cannot be.
-    if (resolve_output(o.out, "--out").in_place)
-      throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
-    // A file that is not a sweep's output (wrong --out) is refused rather than overwritten; a
-    // sweep killed before its two header lines were complete left a prefix of them.
     if (std::ifstream head{o.out, std::ios::binary}) {
       std::string start(kSweepCommentPrefix.size(), '\0');
       head.read(start.data(), static_cast<std::streamsize>(start.size()));
@@ -197,6 +190,18 @@ int cmd_sweep(const SweepOptions& o) {
         throw std::runtime_error("--resume: " + o.out + ": not the output of a wavecat sweep (it does not start with '" +
                                  std::string(kSweepCommentPrefix) + "'); remove the file or drop --resume");
     }
+  }
+  // An existing file wavecat did not write (a mistyped --out naming the bundled data), a
+  // directory, a directory this user cannot write in: refused before the lock creates anything.
+  resolve_output(o.out, "--out");
+  // One writer per output file: a second sweep (or a --resume while the first still runs) on
+  // the same --out stops here instead of interleaving rows (io/files.hpp OutputFileLock).
+  const OutputFileLock out_lock("--out", o.out);
+
+  // Resume: keep the complete rows of a matching file, drop a torn tail.
+  std::vector<bool> done(cases.size(), false);
+  ExistingOutput existing;
+  if (o.resume) {
     existing = read_existing_output(o.out);
     if (existing.has_header) {
       if (existing.header_line != header)

@@ -12,7 +12,11 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace wavecat {
 
@@ -188,6 +192,13 @@ std::string follow_links(const std::string& path, int& fd) {
 
 }  // namespace
 
+namespace {
+/// (device, inode) of the files this process holds an OutputFileLock on: its own final write of
+/// such a file (a sweep's sort at the end) must not take the lock for another process's.
+std::mutex g_locked_mutex;
+std::set<std::pair<unsigned long, unsigned long>> g_locked;
+}  // namespace
+
 OutputFileLock::OutputFileLock(const std::string& option, const std::string& path) {
   int named_fd = -1;
   follow_links(path, named_fd);
@@ -202,7 +213,12 @@ OutputFileLock::OutputFileLock(const std::string& option, const std::string& pat
     fd_ = -1;
     return;
   }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
+    std::lock_guard<std::mutex> g(g_locked_mutex);
+    key_ = {static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)};
+    g_locked.insert(key_);
+    return;
+  }
   const int err = errno;
   ::close(fd_);
   fd_ = -1;
@@ -213,10 +229,76 @@ OutputFileLock::OutputFileLock(const std::string& option, const std::string& pat
 }
 
 OutputFileLock::~OutputFileLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing drops the lock
+  if (fd_ < 0) return;
+  {
+    std::lock_guard<std::mutex> g(g_locked_mutex);
+    g_locked.erase(key_);
+  }
+  ::close(fd_);  // closing drops the lock
 }
 
-OutputTarget resolve_output(const std::string& path, const std::string& option) {
+namespace {
+
+std::mutex g_permitted_mutex;
+std::vector<std::string> g_permitted;  ///< paths permit_replacing() named
+
+bool replacing_permitted(const std::string& path) {
+  std::lock_guard<std::mutex> g(g_permitted_mutex);
+  for (const std::string& p : g_permitted)
+    if (same_file(p, path)) return true;
+  return false;
+}
+
+/// Whether the first line of an existing file is that of a file wavecat writes: every CSV and
+/// TOML output starts "# wavecat COMMAND:", the calibration's coefficients "# Model coefficients
+/// fitted by `wavecat calibrate`" and its report "# Calibration report". An empty file counts
+/// (a lock or an interrupted command leaves one).
+bool written_by_wavecat(const std::string& path, std::string& first_line) {
+  std::ifstream f(path, std::ios::binary);
+  std::getline(f, first_line);
+  if (first_line.size() > 60) first_line = first_line.substr(0, 57) + "...";
+  if (first_line.empty() && f.peek() == std::char_traits<char>::eof()) return true;
+  for (const char* sig : {"# wavecat ", "# Model coefficients fitted by `wavecat calibrate`", "# Calibration report"})
+    if (first_line.rfind(sig, 0) == 0) return true;
+  return false;
+}
+
+/// Throws when another process holds an OutputFileLock on the existing file `path` (a sweep
+/// writing its rows): replacing it would lose them.
+void require_not_locked_elsewhere(const std::string& path, const std::string& shown) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  struct stat st {};
+  bool ours = false;
+  if (::fstat(fd, &st) == 0) {
+    std::lock_guard<std::mutex> g(g_locked_mutex);
+    ours = g_locked.count({static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)}) > 0;
+  }
+  const bool busy = !ours && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // drops the probe's lock
+  if (busy)
+    throw std::runtime_error(shown + ": another wavecat process is writing this file (it holds its lock); wait for it "
+                             "to finish or choose another file");
+}
+
+/// Throws "WHERE: cannot write file (directory DIR: reason)" when this user may not create files
+/// in the directory of `path` (the temporary and the rename need it): checked before the work,
+/// not after a 30 s calibration.
+void require_writable_directory(const std::string& path, const std::string& shown) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (::access(dir.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS || errno == EPERM))
+    throw std::runtime_error(shown + ": cannot write file (directory " + dir.string() + ": " + std::strerror(errno) + ")");
+}
+
+}  // namespace
+
+void permit_replacing(const std::string& path) {
+  std::lock_guard<std::mutex> g(g_permitted_mutex);
+  g_permitted.push_back(path);
+}
+
+OutputTarget resolve_output(const std::string& path, const std::string& option, bool only_wavecat_outputs) {
   OutputTarget t;
   t.path = follow_links(path, t.fd);
   if (t.fd >= 0) {
@@ -226,6 +308,7 @@ OutputTarget resolve_output(const std::string& path, const std::string& option) 
   struct stat st {};
   if (::stat(t.path.c_str(), &st) != 0) {  // a new file: only its directory must be there
     require_output_directory(t.path, option);
+    require_writable_directory(t.path, where(path, option));
     return t;
   }
   if (S_ISDIR(st.st_mode))
@@ -236,6 +319,15 @@ OutputTarget resolve_output(const std::string& path, const std::string& option) 
   }
   if (::access(t.path.c_str(), W_OK) != 0)
     throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(errno) + ")");
+  // Only wavecat's own outputs are replaced: `--out data/reference/cfd_velocity.csv`, a vessel
+  // file, the calibration declaration, a source file or the program itself were overwritten
+  // without a word (session-13 audit).
+  std::string first;
+  if (only_wavecat_outputs && !replacing_permitted(t.path) && !written_by_wavecat(t.path, first))
+    throw std::runtime_error(where(path, option) + ": exists and is not a wavecat output (its first line is \"" + first +
+                             "\"); wavecat replaces only files it wrote: remove it or choose another name");
+  require_not_locked_elsewhere(t.path, where(path, option));
+  require_writable_directory(t.path, where(path, option));
   t.exists = true;
   t.mode = st.st_mode & 0777;  // not setuid/setgid bits onto a file someone else may own now
   t.uid = st.st_uid;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <streambuf>
 #include <string>
+#include <utility>
 #include <vector>
 #include <toml++/toml.h>
 
@@ -27,6 +28,11 @@ toml::table parse_toml_file(const std::string& path);
 ///    file the shell opened with `>>` keeps its contents and the later stdout lines follow;
 ///  * an existing device, FIFO or socket (/dev/null, a named pipe) is written in place
 ///    (`in_place`): `simulate --out /dev/null` used to replace /dev/null itself;
+///  * an existing regular file that wavecat did not write is refused (its first line is not
+///    "# wavecat COMMAND: ...", the coefficients' or the report's): the bundled data, a vessel
+///    file, the declaration, a source file or the program itself are never overwritten; so is one
+///    another process holds an OutputFileLock on (a running sweep), and a directory this user
+///    may not create files in (checked before the work, not after it);
 ///  * an existing directory, or a regular file this user may not write (mode 444), is refused:
 ///    the rename needs only the directory's permission and silently overwrote such files. (As
 ///    root, which may write any file, a read-only file is replaced like `cp` would, keeping its
@@ -40,7 +46,13 @@ struct OutputTarget {
   unsigned mode = 0;      ///< its permission bits (0777 part)
   unsigned uid = 0, gid = 0;
 };
-OutputTarget resolve_output(const std::string& path, const std::string& option = "");
+/// `only_wavecat_outputs` false skips the first-line check (a caller that checks the file's kind
+/// itself, as `sweep --resume` does with a more specific message).
+OutputTarget resolve_output(const std::string& path, const std::string& option = "", bool only_wavecat_outputs = true);
+
+/// Lets resolve_output replace the existing file `path` although wavecat did not write it: for an
+/// explicit in-place update (`optimise --vessel F --out-vessel F`). For the rest of the process.
+void permit_replacing(const std::string& path);
 
 /// Opens an in-place target (OutputTarget::in_place) for writing: a dup of its descriptor
 /// (fdopen: nothing truncated, the descriptor's offset shared), else fopen(path, "wb"). nullptr
@@ -128,6 +140,7 @@ class OutputFileLock {
 
  private:
   int fd_ = -1;
+  std::pair<unsigned long, unsigned long> key_{0, 0};  ///< (device, inode) while locked
 };
 
 /// While alive, removes `path` if the process is ended by SIGINT, SIGTERM, SIGHUP, SIGPIPE,

@@ -832,6 +832,33 @@ TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
   fs::remove(err);
 }
 
+// Reference: the session-13 input audit. A duration too short for one wave period after the
+// ramp (3 s at lambda = 8 m: ramp 4.5 s, period 2.3 s) failed every optimiser evaluation (a
+// page of "scored -100" notes) and filled a sweep file with "invalid" rows; forecast refused it
+// at once. Now both refuse it before the first case, in one line, writing nothing.
+TEST(Cli, ADurationTooShortForEverySeaStateIsRefusedUpFront) {
+  const std::string out = temp_path("short.csv"), hist = temp_path("short_hist.csv");
+  fs::remove(out);
+  fs::remove(hist);
+  for (const std::string& cmd :
+       {"sweep --wave-height 0.25 --wavelength 8,10 --duration 3 --out " + quote(out),
+        "optimise --vary foil1.x=0.4:0.6 --wave-height 0.25 --wavelength 8 --duration 3 --history " + quote(hist)}) {
+    const Result r = wavecat(cmd);
+    EXPECT_EQ(r.status, 1) << cmd;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("duration = 3 s: too short"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(hist));
+  // Too short for some sea states only: those rows are "invalid" and the sweep goes on.
+  const Result some = wavecat("sweep --wave-height 0.25 --wavelength 4,12 --duration 6 --out " + quote(out));
+  EXPECT_EQ(some.status, 0) << some.err;  // some rows ok: the sweep succeeded
+  const std::string text = read_file(out);
+  EXPECT_NE(text.find(",invalid,"), std::string::npos) << text;
+  EXPECT_NE(text.find(",ok,"), std::string::npos) << text;
+  fs::remove(out);
+}
+
 TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {
   const fs::path root = temp_path("data_root");
   fs::remove_all(root);

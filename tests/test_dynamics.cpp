@@ -428,3 +428,14 @@ TEST(ForecastStiffHinge, StiffDamperRunsAtTheDefaultStepAndMatchesASmallStep) {
   EXPECT_GT(fine, 0.3);
   EXPECT_LT(std::abs(coarse - fine) / fine, 0.005);
 }
+
+// A hull in a swell 50 times its length follows it (heave RAO -> 1): a 6 m / 200 m swell
+// (H / lambda = 0.03, far from breaking) heaves it +-3 m. The divergence guard used to stop such
+// a run at a fixed 3 m from rest and call it a divergence (session-13 audit); it now allows H/2
+// more. Reference: long-wave limit of any seakeeping theory.
+TEST(LongSwell, TheHullRidesASixMetreSwellWithoutBeingCalledDiverged) {
+  CaseSpec cs = default_case(6.0, 200.0);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  const Summary s = forecast(cs).summary;
+  EXPECT_NEAR(s.heave_amplitude, 3.0, 0.15);
+}

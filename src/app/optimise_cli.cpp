@@ -196,7 +196,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   const std::vector<WaveSpec> waves = objective_waves(spec);
   for (std::size_t k = 0; k < waves.size(); ++k) {
     try {
-      (void)RegularWave(waves[k]);
+      require_duration_holds_a_period(RegularWave(waves[k]), spec.base.run.duration, spec.base.build.ramp_periods);
     } catch (const std::invalid_argument& e) {
       // A sea state from the file: name the file and line, as the file's other errors do.
       if (spec.objective == ObjectiveKind::WeightedSpeed && k < spec.sea_states.size() && spec.sea_states[k].line > 0)

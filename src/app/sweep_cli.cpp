@@ -171,6 +171,27 @@ int cmd_sweep(const SweepOptions& o) {
   spec.base = make_base_case(o, vessel_path, coef_path);
   spec.envelope = coefficients_envelope(o.coefficients_file);  // app/calibrate_cli.cpp
   const std::vector<SweepCase> cases = expand_cases(spec);
+  // A duration too short for every sea state of the sweep is bad input, refused before the file
+  // is touched (it used to become a file of "invalid" rows); too short for some only, those
+  // rows say so and the sweep goes on.
+  {
+    std::string first_refusal;
+    bool some_fit = cases.empty();
+    for (const SweepCase& c : cases) {
+      WaveSpec w = spec.base.wave;
+      w.height = c.sea.wave_height;
+      w.wavelength = c.sea.wavelength;
+      w.heading = c.sea.heading;
+      try {
+        require_duration_holds_a_period(RegularWave(w), spec.base.run.duration, spec.base.build.ramp_periods);
+        some_fit = true;
+        break;
+      } catch (const std::invalid_argument& e) {
+        if (first_refusal.empty()) first_refusal = e.what();
+      }
+    }
+    if (!some_fit) throw std::invalid_argument(first_refusal + ", for every sea state of the sweep");
+  }
   const std::string header = csv_header(spec);
   const std::vector<std::string> columns = csv_columns(spec);
   const std::string fingerprint = sweep_fingerprint(spec, cases);

@@ -15,6 +15,22 @@ State rest_state(const Model& m) {
   return assemble_state(m, 0.0, m.rest_z, m.rest_theta, m.rest_phi[0], m.rest_phi[1]);
 }
 
+void require_duration_holds_a_period(const RegularWave& wave, double duration, double ramp_periods) {
+  if (!(wave.spec().height > 0.0)) return;
+  const double T = wave.period(), ramp = ramp_periods * T;
+  if (duration >= ramp + T) return;
+  auto g = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.10g", x);
+    return std::string(b);
+  };
+  // The same words as run()'s refusal at its end.
+  throw std::invalid_argument("duration = " + g(duration) +
+                              " s: too short for one whole encounter period after start-up (needs more than ~" +
+                              g(std::ceil(ramp + 2.0 * T)) + " s: the " + g(std::round(ramp * 100.0) / 100.0) +
+                              " s wave ramp, then whole periods of ~" + g(std::round(T * 100.0) / 100.0) + " s)");
+}
+
 namespace {
 
 constexpr int kSteadyBlockPeriods = 4;
@@ -171,6 +187,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   const double ramp_end = m.ramp_time;
   const long max_steps = static_cast<long>(std::ceil(opt.duration / dt - 1e-9));
   const double z0 = initial.q[1];
+  const double heave_limit = 3.0 + (waves ? 0.5 * m.wave.spec().height : 0.0);  // m
 
   const double stop_substep =
       std::min({kStopSubstep, kStopOmegaStep / std::max(m.foils[0].stop_omega, 1e-9),
@@ -249,8 +266,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (res > 1e-9) throw SimulationDiverged(s.t, "hinge constraint residual " + std::to_string(res) + " m > 1e-9 m");
     if (std::abs(s.q[2]) > 0.7)
       throw SimulationDiverged(s.t, "hull pitch " + std::to_string(s.q[2] * 180 / M_PI) + " deg beyond the 40 deg capsize limit");
-    if (std::abs(s.q[1] - z0) > 3.0)
-      throw SimulationDiverged(s.t, "hull heave beyond 3 m from rest");
+    // A hull riding a long swell heaves with it (+-H/2): the limit is 3 m beyond that (a fixed
+    // 3 m called a 6 m / 200 m swell, H/lambda = 0.03, a divergence; session-13 audit).
+    if (std::abs(s.q[1] - z0) > heave_limit)
+      throw SimulationDiverged(s.t, "hull heave beyond " + g10(heave_limit) + " m from rest");
 
     set_wake_velocity(s);
     rhs(s, w.a1, w.r1, &out);  // derivative for the next step, and the outputs at this state

@@ -105,6 +105,14 @@ struct Summary {
 Summary run(const Model& m, const State& initial, const RunOptions& opt, State* final_state = nullptr,
             TandemWake* wake = nullptr);
 
+/// Throws std::invalid_argument "duration = D s: too short ..." when a run of `duration` seconds
+/// cannot hold one whole wave period after the wave ramp (ramp_periods wave periods) for any
+/// boat: a property of the wave and the run options, not of the design, so sweep and optimise
+/// refuse it before their first case instead of failing every one. (A duration that passes can
+/// still be short for a slow boat's longer encounter period; run() then says so.) Still water
+/// has no ramp: never throws.
+void require_duration_holds_a_period(const RegularWave& wave, double duration, double ramp_periods);
+
 /// The vessel at rest in its static equilibrium, at x = 0, t = 0.
 State rest_state(const Model& m);
 

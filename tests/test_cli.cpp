@@ -692,7 +692,9 @@ TEST(Cli, AnOutputThatIsAnInputOrAnotherOutputIsRefused) {
 TEST(Cli, SweepWithNoFinishedCaseExitsNonZero) {
   const std::string out = temp_path("allfail.csv");
   fs::remove(out);
-  const Result r = wavecat("sweep --wave-height 0.25 --wavelength 8 --duration 0.5 --threads 1 --out " + quote(out));
+  // foil1.x = 3.2 m puts the bow foils onto the stern foils: every case is an invalid row. (A
+  // too-short duration, the case used until session 13, is now refused before the sweep.)
+  const Result r = wavecat("sweep --vary foil1.x=3.2 --wave-height 0.25 --wavelength 8 --duration 20 --threads 1 --out " + quote(out));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("no case finished"), std::string::npos) << r.err;
   EXPECT_NE(read_file(out).find("invalid"), std::string::npos);

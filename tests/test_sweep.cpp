@@ -536,11 +536,11 @@ TEST(SweepCli, FailedCasesAreRowsAndWriteErrorsFail) {
     if (want[i] != "ok") EXPECT_EQ(f[5], "") << "no results for a failed case";
     EXPECT_EQ(ls[2 + i].back(), '"');  // message is a quoted field
   }
-  const CliRun full = run_wavecat("sweep --wave-height 0.2 --wavelength 8 --duration 5 --out /dev/full", d);
+  const CliRun full = run_wavecat("sweep --wave-height 0.2 --wavelength 8 --duration 12 --out /dev/full", d);
   EXPECT_NE(full.rc, 0);
   EXPECT_TRUE(one_line(full.err)) << full.err;
   EXPECT_NE(full.err.find("--out"), std::string::npos) << full.err;
-  const CliRun nodir = run_wavecat("sweep --wave-height 0.2 --wavelength 8 --duration 5 --out no/such/dir.csv", d);
+  const CliRun nodir = run_wavecat("sweep --wave-height 0.2 --wavelength 8 --duration 12 --out no/such/dir.csv", d);
   EXPECT_NE(nodir.rc, 0);
   EXPECT_TRUE(one_line(nodir.err)) << nodir.err;
 }

@@ -427,7 +427,10 @@ TEST(ReferenceData, MissingFileIsReportedAsFileNotFound) {
   fs::remove(dir + "/cfd_thrust.csv");
   EXPECT_EQ(load_error(dir), dir + "/cfd_thrust.csv: file not found");
   const std::string nowhere = (fs::path(testing::TempDir()) / "no_such_reference_dir").string();
-  EXPECT_EQ(load_error(nowhere), nowhere + "/cfd_velocity.csv: file not found");
+  // A directory that is not there is named as such (session 13; it used to be reported as its
+  // first missing file).
+  EXPECT_EQ(load_error(nowhere).rfind("reference data directory " + nowhere + " (--data): directory not found", 0), 0u)
+      << load_error(nowhere);
 }
 
 TEST(ReferenceData, FileWithoutHeaderOrRowsIsReported) {

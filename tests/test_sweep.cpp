@@ -630,3 +630,25 @@ TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   EXPECT_TRUE(one_line(steep.err)) << steep.err;
   EXPECT_NE(steep.err.find("steep.csv:4: wave.height = 5: must be"), std::string::npos) << steep.err;
 }
+
+// Reference: the session-13 input audit: an ok row whose speed had been damaged into text
+// ("abc") was kept by --resume as a finished case. It is now refused, naming line and column,
+// and the file is left as it was.
+TEST(SweepCli, ResumeRefusesAnOkRowWithTextForANumber) {
+  const fs::path d = scratch();
+  const std::string sweep = "sweep --wave-height 0.25 --wavelength 8,10 --duration 20 --out r.csv";
+  ASSERT_EQ(run_wavecat(sweep, d).rc, 0);
+  auto ls = lines_of(slurp(d / "r.csv"));
+  auto f = split_csv_line(ls[2]);
+  ASSERT_EQ(f[f.size() - 2], "ok");
+  const std::string old_speed = f[4];
+  ls[2].replace(ls[2].find(old_speed), old_speed.size(), "abc");
+  std::string text;
+  for (const auto& l : ls) text += l + "\n";
+  { std::ofstream(d / "r.csv", std::ios::binary | std::ios::trunc) << text; }
+  const CliRun r = run_wavecat(sweep + " --resume", d);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("r.csv:3: case 0 has velocity_mean_mps = 'abc', not a number"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(d / "r.csv"), text);
+}

@@ -1,4 +1,5 @@
 #include "app/case_options.hpp"
+#include "io/files.hpp"
 
 #include <iostream>
 #include <map>
@@ -80,6 +81,9 @@ void load_vessel_and_coefficients(const std::string& vessel_file, const std::str
   std::set<std::string> given_names;
   for (const auto& g : given) given_names.insert(g.first);
   const std::string vp = vessel_file.empty() ? default_vessel_path() : vessel_file;
+  // A file the user named is named with its option in the error ("--vessel none: file not found").
+  if (!vessel_file.empty()) require_regular_file(vessel_file, "--vessel");
+  if (!coef_file.empty() && coef_file != kNoCoefficientsFile) require_regular_file(coef_file, "--coefficients");
   load_parameter_file_warned(vp, false, v, c, given_names);
   const std::optional<std::string> cf = coefficients_file_in_use(coef_file);
   if (cf) {

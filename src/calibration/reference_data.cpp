@@ -266,6 +266,13 @@ const std::vector<ReferencePoint>& ReferenceSet::dataset(std::string_view name) 
 std::string default_reference_dir() { return data_root() + "/data/reference"; }
 
 ReferenceSet load_reference_data(const std::string& dir) {
+  {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw std::runtime_error("reference data directory " + dir + " (--data): " +
+                               (std::filesystem::exists(dir, ec) ? "not a directory" : "directory not found") +
+                               " (it must hold cfd_velocity.csv, cfd_thrust.csv, cfd_resistance.csv and tank_velocity.csv)");
+  }
   ReferenceSet set;
   set.directory = dir;
   const auto file = [&](const char* name) { return dir + "/" + name; };

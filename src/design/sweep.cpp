@@ -649,6 +649,13 @@ std::vector<bool> completed_cases(const SweepSpec& spec, const std::vector<Sweep
     const std::string& st = row[ncols - 2];
     if (st != "ok" && st != "diverged" && st != "invalid")
       throw std::runtime_error(where + "status '" + st + "' is not ok, diverged or invalid");
+    // An ok row's results are numbers (or empty: null values such as still water's periods);
+    // a row edited or damaged into text would be kept as a finished case (session-13 audit).
+    if (st == "ok")
+      for (std::size_t k = expect.size(); k + 2 < ncols; ++k)
+        if (!row[k].empty() && !parse_number(row[k]))
+          throw std::runtime_error(where + "case " + row[0] + " has " + csv_columns(spec)[k] + " = '" + row[k] +
+                                   "', not a number; remove the row (it is then computed again) or the file");
     if (done[idx]) throw std::runtime_error(where + "case " + row[0] + " appears twice");
     done[idx] = true;
   }

@@ -32,7 +32,13 @@ std::string where(const std::string& path, const std::string& option) {
 
 void require_regular_file(const std::string& path, const std::string& option) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec)) return;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    // Unreadable (mode 000, another user's): said so, not the parser's "PATH:0:0: File could not
+    // be opened for reading".
+    if (::access(path.c_str(), R_OK) != 0 && errno == EACCES)
+      throw std::runtime_error(where(path, option) + ": cannot read file (" + std::strerror(errno) + ")");
+    return;
+  }
   if (std::filesystem::is_directory(path, ec))
     throw std::runtime_error(where(path, option) + ": is a directory, not a file");
   if (std::filesystem::exists(path, ec))  // /dev/null, a FIFO, a socket

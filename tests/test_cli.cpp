@@ -891,3 +891,15 @@ TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {
   fs::remove_all(root);
   fs::remove(v);
 }
+
+// Reference: the session-13 input audit: towed at 10 m/s the carriage (a 30 /s speed spring)
+// held 9.757 m/s, 2.4 % low, with the forces of that speed printed under the 10 m/s heading and
+// no word. The note now says so; at the paper's 0.5 m/s the lag is ~1 mm/s and nothing is said.
+TEST(Cli, ATowedForecastOffItsSetSpeedSaysSo) {
+  const Result fast = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 10 --no-band");
+  ASSERT_EQ(fast.status, 0) << fast.err;
+  EXPECT_NE(fast.out.find("note: the carriage held 9.7"), std::string::npos) << fast.out;
+  const Result slow = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 0.5 --no-band");
+  ASSERT_EQ(slow.status, 0) << slow.err;
+  EXPECT_EQ(slow.out.find("the carriage held"), std::string::npos) << slow.out;
+}

@@ -92,3 +92,28 @@ TEST(StaticEquilibrium, ExtraHullMassSinksByMassOverRhoWaterplaneArea) {
   // Still level: the extra mass is at the CG.
   EXPECT_LT(std::abs(m1.rest_theta), 0.05 * kDeg);
 }
+
+// Reference: the session-13 input audit: hull.mass = 5000 kg, foil1.stiffness = 0 and
+// foil1.displaced_volume = 1 m^3 all gave one generic "static equilibrium not found". Each now
+// names its cause and the numbers: 5032 kg against the ~1320 kg the hulls displace to the deck
+// (Wigley sections, 2 x 4 m x 0.5 m x 0.65 m), no spring, and a foil buoyancy of ~9.9 kN.
+TEST(StaticEquilibrium, AVesselWithoutOneNamesTheCause) {
+  auto error_of = [](auto edit) {
+    Vessel v;
+    Coefficients c;
+    load_parameter_file(default_vessel_path(), false, v, c);
+    edit(v);
+    try {
+      build_model(v, c, WaveSpec{});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string heavy = error_of([](Vessel& v) { v.hull.mass = 5000.0; });
+  EXPECT_NE(heavy.find("does not float: its 5032 kg"), std::string::npos) << heavy;
+  const std::string no_spring = error_of([](Vessel& v) { v.foil[0].stiffness = 0.0; });
+  EXPECT_NE(no_spring.find("foil1.stiffness = 0 N m/rad"), std::string::npos) << no_spring;
+  const std::string buoyant = error_of([](Vessel& v) { v.foil[0].displaced_volume = 1.0; });
+  EXPECT_NE(buoyant.find("foil1: buoyancy - weight = 9898 N"), std::string::npos) << buoyant;
+}

@@ -151,6 +151,14 @@ void print_table(const CaseSpec& cs, const ForecastResult& r, const char* comman
   std::cout << "  " << std::left << std::setw(28) << "run" << std::right << std::setw(12)
             << std::fixed << std::setprecision(1) << r.wall_time_ms << "  ms wall, "
             << s.steps << " steps, " << std::setprecision(1) << s.simulated_time << " s simulated\n";
+  // The carriage is a stiff speed spring (30 /s), so the boat lags the set speed by the mean net
+  // force over that stiffness: negligible at the paper's speeds (< 1 mm/s), 2.4 % at 10 m/s.
+  // The forces above are at the mean speed printed; say so when it is off the set one.
+  if (towed && std::abs(s.velocity_mean - tow) > 0.005 * std::max(std::abs(tow), 0.1))
+    std::cout << "  note: the carriage held " << num(s.velocity_mean, 4) << " m/s, "
+              << num(100.0 * (s.velocity_mean - tow) / std::max(std::abs(tow), 0.1), 2)
+              << " % off the set " << num(tow, 4) << " m/s (a stiff speed spring); the forces are at "
+              << num(s.velocity_mean, 4) << " m/s\n";
   // The stops are soft (a stiff rubber spring, not a wall), so a hard-driven foil swings past
   // the stop angle; say so, since the angle range above then is not the design's.
   for (int i = 0; i < 2; ++i) {

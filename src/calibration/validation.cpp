@@ -381,11 +381,11 @@ std::string format_validation(const ValidationReport& r) {
     const bool force = d.dataset == "cfd_thrust" || d.dataset == "cfd_resistance";
     const char* unit = force ? "N" : "m/s";
     o << "\n" << d.dataset << "\n";
-    std::snprintf(b, sizeof b, "  %-6s %-8s %12s %12s %9s\n", "H (m)", "lambda", (std::string("ref (") + unit + ")").c_str(),
+    std::snprintf(b, sizeof b, "  %-6s %-10s %12s %12s %9s\n", "H (m)", "lambda (m)", (std::string("ref (") + unit + ")").c_str(),
                   (std::string("model (") + unit + ")").c_str(), "error");
     o << b;
     for (const auto& row : d.rows) {
-      std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4g %12.4g %+8.1f%%\n", row.wave_height,
+      std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4g %12.4g %+8.1f%%\n", row.wave_height,
                     row.wavelength, row.reference, row.model, 100 * row.relative_error);
       o << b;
     }
@@ -399,12 +399,12 @@ std::string format_validation(const ValidationReport& r) {
        "CFD U_SN = the paper's grid + time-step uncertainty, " ;
   std::snprintf(b, sizeof b, "%.1f %% of S; U_coef = propagated coefficient sigma, not in U_V)\n", 100 * r.U_SN_cfd_relative);
   o << b;
-  std::snprintf(b, sizeof b, "  %-5s %-6s %6s | %6s %7s %6s %6s %6s %5s | %6s %7s %6s %5s\n", "H", "lambda",
+  std::snprintf(b, sizeof b, "  %-5s %-10s %6s | %6s %7s %6s %6s %6s %5s | %6s %7s %6s %5s\n", "H (m)", "lambda (m)",
                 "D", "S", "E", "U_SN", "U_V", "U_coef", "|E|<U", "S_cfd", "E_cfd", "U_V", "|E|<U");
   o << b;
   for (const auto& t : r.tank) {
     std::snprintf(b, sizeof b,
-                  "  %-5.2f %-6g %6.3f | %6.3f %+7.3f %6.4f %6.4f %6.4f %5s | %6.3f %+7.3f %6.3f %5s\n",
+                  "  %-5.2f %-10g %6.3f | %6.3f %+7.3f %6.4f %6.4f %6.4f %5s | %6.3f %+7.3f %6.3f %5s\n",
                   t.wave_height, t.wavelength, t.D, t.S, t.E, t.U_SN, t.U_V, t.U_coef,
                   t.validated ? "yes" : "no", t.S_cfd, t.E_cfd, t.U_V_cfd, t.validated_cfd ? "yes" : "no");
     o << b;
@@ -449,7 +449,7 @@ std::string format_validation(const ValidationReport& r) {
   if (!r.startup_window.empty()) {
     o << "\nT_S and R_hull over the CFD's own window (wave periods 5-12 from rest, while the boat\n"
          "speeds up; informational, see calibration/README.md \"T_S against R_hull\")\n";
-    o << "  H (m)  lambda   T_S ref (N)  model    error   R_hull ref (N)  model    error   V (m/s)\n";
+    o << "  H (m)  lambda (m) T_S ref (N)  model    error   R_hull ref (N)  model    error   V (m/s)\n";
     auto ref_err = [](double ref, double err, int width) {  // "missing" where the paper has none
       char s[64];
       if (std::isfinite(ref)) std::snprintf(s, sizeof s, "%*.2f", width, ref);
@@ -462,7 +462,7 @@ std::string format_validation(const ValidationReport& r) {
     for (const auto& w : r.startup_window) {
       const auto [tr, te] = ref_err(w.thrust_reference, w.thrust_error, 9);
       const auto [rr, re] = ref_err(w.resistance_reference, w.resistance_error, 11);
-      std::snprintf(b, sizeof b, "  %-6.2f %-8g %s %8.2f %s   %s %8.2f %s   %6.3f\n", w.wave_height,
+      std::snprintf(b, sizeof b, "  %-6.2f %-10g %s %8.2f %s   %s %8.2f %s   %6.3f\n", w.wave_height,
                     w.wavelength, tr.c_str(), w.thrust_model, te.c_str(), rr.c_str(), w.resistance_model,
                     re.c_str(), w.velocity_model);
       o << b;
@@ -475,15 +475,15 @@ std::string format_validation(const ValidationReport& r) {
     int n_meta = 0;
     for (const auto& f : r.forecast_consistency) n_meta += f.metastable;
     o << "\nforecast vs the fixed window (CFD cells; forecast = warm start + steady detection)\n";
-    o << "  H (m)  lambda   window (m/s) forecast (m/s)   diff  steady after\n";
+    o << "  H (m)  lambda (m) window (m/s) forecast (m/s)   diff  steady after\n";
     for (const auto& f : r.forecast_consistency) {
       if (std::isfinite(f.forecast))
-        std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f %14.4f %+6.1f%%  %s%s\n", f.wave_height, f.wavelength, f.window,
+        std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4f %14.4f %+6.1f%%  %s%s\n", f.wave_height, f.wavelength, f.window,
                       f.forecast, 100 * f.relative_difference,
                       f.steady ? (std::to_string(static_cast<int>(std::lround(f.time_to_steady))) + " s").c_str() : "not steady",
                       f.metastable ? "   <- metastable: the forecast stopped on a plateau or slow creep the window has left" : "");
       else
-        std::snprintf(b, sizeof b, "  %-6.2f %-8g %12.4f   forecast failed: %s\n", f.wave_height, f.wavelength, f.window, f.error.c_str());
+        std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4f   forecast failed: %s\n", f.wave_height, f.wavelength, f.window, f.error.c_str());
       o << b;
     }
     std::snprintf(b, sizeof b, "  %d of %zu cells differ by more than %.1f %%\n", n_meta, r.forecast_consistency.size(),

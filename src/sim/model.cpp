@@ -45,15 +45,51 @@ void solve_equilibrium(Model& m) {
     if (!x.allFinite()) break;
   }
   const Eigen::Vector4d r = residual(x);
-  if (!x.allFinite() || r.cwiseAbs().maxCoeff() > 1e-6)
-    throw std::runtime_error(
-        "static equilibrium not found: the vessel does not float, or a foil has no restoring "
-        "moment about its hinge (check hull.mass, hull.lcg, the foil masses and volumes, and "
-        "foil1/foil2.stiffness > 0)");
+  if (!x.allFinite() || r.cwiseAbs().maxCoeff() > 1e-6) {
+    // Name the likely cause with its numbers (the session-13 audit found the generic message
+    // for hull.mass = 5000 kg, foil1.stiffness = 0 and foil1.displaced_volume = 1 m^3 alike).
+    const double rho = m.env.rho;
+    double hull_volume_to_deck = 0.0;
+    for (int i = 0; i < m.strips.n; ++i)
+      hull_volume_to_deck += section_area(m.section, m.strips.w[i], h.depth) * m.strips.dx[i];
+    double mass = m.hull_mass, foil_volume = 0.0;
+    for (const FoilBody& fb : m.foils) {
+      mass += fb.mass;
+      foil_volume += fb.volume;
+    }
+    const double afloat = rho * (hull_volume_to_deck + foil_volume);
+    std::string cause;
+    if (mass >= afloat) {
+      cause = "the vessel does not float: its " + format_g(mass, 5) + " kg (hull.mass + the foil masses) exceed the " +
+              format_g(afloat, 5) + " kg of water the hulls displace immersed to the deck (hull.depth) with the foils";
+    } else {
+      for (int i = 0; i < 2 && cause.empty(); ++i) {
+        const FoilBody& fb = m.foils[i];
+        const std::string p = "foil" + std::to_string(i + 1);
+        // Net vertical force on the foil (buoyancy - weight) and its largest moment about the
+        // hinge, against what the spring gives at the stops.
+        const double net = (rho * fb.volume - fb.mass) * m.env.g;
+        const double arm = std::max(std::abs(fb.x_pivot - fb.x_centroid), std::abs(fb.x_pivot));
+        const double spring_at_stop = fb.stiffness * fb.stop_angle + fb.stop_stiffness * 0.1;
+        if (!(fb.stiffness > 0.0))
+          cause = p + ".stiffness = " + format_g(fb.stiffness, 4) +
+                  " N m/rad: the hinge needs a spring (> 0) to give the foil a rest angle";
+        else if (std::abs(net) * arm > spring_at_stop)
+          cause = p + ": buoyancy - weight = " + format_g(net, 4) + " N (" + p + ".displaced_volume, " + p +
+                  ".mass) turns it about its hinge harder than its spring and stops can hold (" +
+                  format_g(std::abs(net) * arm, 4) + " against " + format_g(spring_at_stop, 4) + " N m)";
+      }
+    }
+    if (cause.empty())
+      cause = "the vessel does not float level, or a foil has no restoring moment about its hinge (check hull.mass, "
+              "hull.lcg, the foil masses and volumes, and foil1/foil2.stiffness > 0)";
+    throw std::runtime_error("static equilibrium not found: " + cause);
+  }
   const double draft = -(x[0] - h.vcg);
   if (draft >= h.depth)
-    throw std::runtime_error("static equilibrium: hull.mass too large, the hull sinks (draft " +
-                             std::to_string(draft) + " m >= hull.depth)");
+    throw std::runtime_error("static equilibrium: the hull is immersed beyond its deck at the CG (draft " +
+                             format_g(draft, 4) + " m >= hull.depth " + format_g(h.depth, 4) +
+                             " m): hull.mass too large, or hull.lcg so far from the centre of buoyancy that it trims under");
   m.rest_z = x[0];
   m.rest_theta = x[1];
   m.rest_phi = {x[2], x[3]};

@@ -145,7 +145,7 @@ void apply_assignment(std::string_view a, Vessel& v, Coefficients& c) {
   if (!x)
     throw std::invalid_argument(name + " = '" + std::string(a.substr(eq + 1)) +
                                 "': not a number; allowed range [" + fmt(p->min) + ", " +
-                                fmt(p->max) + "] " + p->unit);
+                                fmt(p->max) + "]" + (p->unit == "-" ? std::string(" (dimensionless)") : " " + p->unit));
   set_parameter(*p, *x, v, c);
 }
 

@@ -61,8 +61,8 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
       if (auto d = val.value_exact<double>()) x = *d;
       else if (auto i = val.value_exact<int64_t>()) x = static_cast<double>(*i);
       if (!x)
-        throw std::runtime_error(where(path, val.source()) + ": " + name + " must be a number in " +
-                                 p->unit);
+        throw std::runtime_error(where(path, val.source()) + ": " + name + " must be a number" +
+                                 (p->unit == "-" ? std::string(" (dimensionless)") : " in " + p->unit));
       try {
         set_parameter(*p, *x, v, c);
       } catch (const std::invalid_argument& e) {

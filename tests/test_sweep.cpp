@@ -652,3 +652,27 @@ TEST(SweepCli, ResumeRefusesAnOkRowWithTextForANumber) {
   EXPECT_NE(r.err.find("r.csv:3: case 0 has velocity_mean_mps = 'abc', not a number"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(d / "r.csv"), text);
 }
+
+// Reference: the session-13 input audit: `--wavelength 8,8` ran the same cases twice. A value
+// listed twice is now refused, naming it; a range never repeats a value.
+TEST(SweepParsing, AValueListedTwiceIsRefused) {
+  try {
+    parse_value_list("6, 8,8", "--wavelength");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--wavelength '6, 8,8': 8 is listed twice");
+  }
+  EXPECT_EQ(parse_value_list("6,8", "--wavelength").size(), 2u);
+}
+
+// `--set =5` used to say "--set : unknown parameter".
+TEST(SweepParsing, AnAssignmentWithoutANameSaysSo) {
+  Vessel v;
+  Coefficients c;
+  try {
+    apply_assignment("=5", v, c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--set =5: no parameter name before '='"), std::string::npos) << e.what();
+  }
+}

@@ -109,7 +109,13 @@ std::vector<double> parse_value_list(std::string_view text, const std::string& o
     if (on_grid) out.back() = stop;
     return out;
   }
-  for (const auto f : split(t, ',')) out.push_back(number_or_throw(f, t, option));
+  for (const auto f : split(t, ',')) {
+    const double x = number_or_throw(f, t, option);
+    // A value listed twice would run the same cases twice (rows that differ only in `case`).
+    if (std::find(out.begin(), out.end(), x) != out.end())
+      throw std::invalid_argument(option + " '" + std::string(t) + "': " + std::string(trim(f)) + " is listed twice");
+    out.push_back(x);
+  }
   if (out.size() > kMaxSweepCases)
     throw std::invalid_argument(option + ": more than " + std::to_string(kMaxSweepCases) + " values");
   return out;

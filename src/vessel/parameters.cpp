@@ -138,6 +138,7 @@ void apply_assignment(std::string_view a, Vessel& v, Coefficients& c) {
   if (eq == std::string_view::npos)
     throw std::invalid_argument("--set " + std::string(a) + ": expected NAME=VALUE");
   const std::string name = assignment_name(a);
+  if (name.empty()) throw std::invalid_argument("--set " + std::string(a) + ": no parameter name before '=' (NAME=VALUE)");
   const ParamInfo* p = find_parameter(name);
   if (!p)
     throw std::invalid_argument("--set " + name + ": unknown parameter (see `wavecat params`)");

@@ -156,6 +156,13 @@ TEST(Validate, BrokenInputsGiveOneLineErrors) {
   // the partial [coef] would be warned about: the warning came first, as a second line).
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(cf + ":4:15: [sigma] form_factor must be a finite number > 0"), std::string::npos) << r.err;
+  // A sigma wider than the whole allowed range (session-13 audit: 1e6 on [0, 2] gave a band of
+  // +-1e5 m/s) is refused too.
+  write_text(cf, "[coef]\nform_factor = 0.3\n[sigma]\nform_factor = 1e6\n");
+  r = wavecat("validate --coefficients " + quote(cf));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(cf + ":4:15: [sigma] form_factor = 1e+06: must be at most the width of its allowed range [0, 2]"),
+            std::string::npos) << r.err;
   std::remove(cf.c_str());
 
   // Reference data: a copy of data/reference with one malformed number.

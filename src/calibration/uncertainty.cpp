@@ -1,4 +1,5 @@
 #include "calibration/uncertainty.hpp"
+#include "io/format.hpp"
 #include "io/files.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -49,6 +50,11 @@ std::optional<CoefficientCovariance> load_coefficient_covariance(const std::stri
     if (!p || p->kind != ParamKind::Coefficient) fail(path, n, "[sigma] " + std::string(k.str()) + ": not a model coefficient");
     const auto x = number(n);
     if (!x || !std::isfinite(*x) || !(*x > 0)) fail(path, n, "[sigma] " + std::string(k.str()) + " must be a finite number > 0");
+    // A standard deviation wider than the coefficient's whole allowed range says nothing (a
+    // sigma of 1e6 on [0, 2] gave "V_C +- 1.06e+05 m/s"; session-13 audit).
+    if (*x > p->max - p->min)
+      fail(path, n, "[sigma] " + std::string(k.str()) + " = " + format_g(*x, 6) + ": must be at most the width of its allowed range [" +
+                        format_g(p->min, 6) + ", " + format_g(p->max, 6) + "]");
     cov.names.push_back(name);
     s.push_back(*x);
   }

@@ -396,6 +396,14 @@ TEST(ReferenceData, MalformedSourceTableIsReported) {
   EXPECT_ERROR_AT(load_error(dir), f + ":2:20: malformed source_table '12 and 13'");
 }
 
+// Reference: the session-13 input audit: a reference speed of 1e9 m/s was fitted against.
+TEST(ReferenceData, AnImplausibleSpeedOrForceIsReported) {
+  const std::string dir = copy_of_bundled();
+  const std::string f = dir + "/cfd_velocity.csv";
+  write_file(f, std::string(kVelocityHeader) + "0.25,8,1e9\n");
+  EXPECT_ERROR_AT(load_error(dir), f + ":3:8: velocity_mean_mps = 1e9: must be at most 10 m/s");
+}
+
 TEST(ReferenceData, NonPositiveWaveHeightIsReported) {
   const std::string dir = copy_of_bundled();
   const std::string f = dir + "/cfd_velocity.csv";

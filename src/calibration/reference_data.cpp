@@ -177,6 +177,18 @@ void require_positive(const CsvTable& t, const CsvRow& r, std::size_t k) {
   if (*r.fields[k].number <= 0.0)
     throw_csv_error(t.path, r.line, r.fields[k].column,
                     t.columns[k].name + " must be positive, got " + r.fields[k].text);
+  // And plausible for its unit (the session-13 audit fitted against a reference speed of 1e9
+  // m/s without a word): a speed above 10 m/s (the tow-speed limit; the paper's boat sails
+  // 0.2-0.8 m/s) or a force above 100 kN is a typo, not a measurement of this vessel.
+  const std::string& name = t.columns[k].name;
+  auto ends_with = [&](const char* suffix) {
+    const std::size_t n = std::char_traits<char>::length(suffix);
+    return name.size() >= n && name.compare(name.size() - n, n, suffix) == 0;
+  };
+  const double limit = ends_with("_mps") ? 10.0 : ends_with("_N") ? 1e5 : 0.0;
+  if (limit > 0.0 && *r.fields[k].number > limit)
+    throw_csv_error(t.path, r.line, r.fields[k].column,
+                    name + " = " + r.fields[k].text + ": must be at most " + (limit == 10.0 ? "10 m/s" : "1e5 N"));
 }
 
 // Rejects a second row with the same key; `key_field` is where the error points.

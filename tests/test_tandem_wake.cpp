@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "hydro/tandem_wake.hpp"
 #include "sim/dynamics.hpp"
@@ -114,6 +115,25 @@ TEST(TandemWake, TheVariantChangesTheForecastAndRepeatsBitForBit) {
   EXPECT_EQ(a.velocity_mean, b.velocity_mean);
   EXPECT_EQ(a.thrust_mean[1], b.thrust_mean[1]);
   EXPECT_GT(std::abs(a.velocity_mean - off), 0.01 * off);
+}
+
+// The wake is shed by whichever pair is nearer the bow: the shipped vessel with its (identical)
+// foil pairs' labels swapped (foil1 at 3.5 m, foil2 at 0.5 m) is the same boat, and with the wake
+// on it sails at the same speed (to round-off: the sums run in another order), with T1 and T2
+// swapped.
+TEST(TandemWake, TheLeadingPairShedsTheWakeWhicheverItsNumber) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.25;
+  cs.wave.wavelength = 8.0;
+  cs.coef.foil_tandem_wake = 1.0;
+  const Summary a = forecast(cs).summary;
+  std::swap(cs.vessel.foil[0].x, cs.vessel.foil[1].x);
+  const Summary b = forecast(cs).summary;
+  EXPECT_NEAR(b.velocity_mean, a.velocity_mean, 1e-8);
+  EXPECT_NEAR(b.thrust_mean[0], a.thrust_mean[1], 1e-6);
+  EXPECT_NEAR(b.thrust_mean[1], a.thrust_mean[0], 1e-6);
 }
 
 }  // namespace

@@ -248,7 +248,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
       // flow, so Kirchhoff's Munk term is not added here (it would be counted twice).
       double Wx = f3.u - p3.vx, Wz = f3.w - p3.vz;  // water relative to the foil
       // The stern foils also meet the bow foils' wake (hydro/tandem_wake.hpp; variant).
-      if (i == 1 && cf.foil_tandem_wake > 0.0) {
+      if (i != m.wake_lead && cf.foil_tandem_wake > 0.0) {
         Wx += cf.foil_tandem_wake * s.wake_u;
         Wz += cf.foil_tandem_wake * s.wake_w;
       }

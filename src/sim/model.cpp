@@ -228,6 +228,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
                                 " (" + deepest + ".depth + the chord aft of its hinge)");
   m.heave_natural_omega = std::sqrt(c33 / vertical_mass);
   m.ramp_time = opt.ramp_periods * m.wave.period();
+  m.wake_lead = v.foil[0].x <= v.foil[1].x ? 0 : 1;  // x: m aft of the bow
   m.added_resistance_length_factor =
       std::pow(v.hull.length / m.wave.spec().wavelength, c.added_resistance_exponent);
   // The rest state is the free-floating equilibrium: no towing carriage pulling on it.

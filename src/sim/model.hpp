@@ -91,6 +91,10 @@ struct Model {
   double design_waterline_z = 0;  ///< still waterline in the hull body frame at rest, m
 
   std::array<FoilBody, 2> foils;
+  /// The foil pair nearer the bow (0 or 1; pair #1 in the shipped layout): with
+  /// Coefficients::foil_tandem_wake its wake acts on the other pair (hydro/tandem_wake.hpp), so
+  /// a layout that puts foil1 aft of foil2 gets the wake the right way round.
+  int wake_lead = 0;
   HingedSystem<3, 2> system;
 
   double heave_natural_omega = 0; ///< still-water heave natural frequency, rad/s

@@ -133,24 +133,26 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // induced velocity is set from the wake before each step's first evaluation, and the bow foils'
   // state after it is recorded.
   TandemWake::Params wake_params;
-  wake_params.span = m.vessel.foil[0].span;
-  wake_params.spacing = 0.25 * m.foils[0].chord;
-  wake_params.core_radius = 0.25 * m.foils[0].chord;
+  const int lead = m.wake_lead, trail = 1 - lead;  // the pair nearer the bow sheds the wake
+  wake_params.span = m.vessel.foil[lead].span;
+  wake_params.spacing = 0.25 * m.foils[lead].chord;
+  wake_params.core_radius = 0.25 * m.foils[lead].chord;
   TandemWake local_wake(wake_params);
   if (wake && wake->empty()) *wake = TandemWake(wake_params);
   TandemWake* const wk = m.coef.foil_tandem_wake > 0.0 ? (wake ? wake : &local_wake) : nullptr;
   auto set_wake_velocity = [&](State& st) {
     if (!wk) return;
-    const FoilBody& fb = m.foils[1];
-    const double th = st.q[8];
-    wk->prune(st.q[6]);
-    wk->induced(st.q[6] + std::cos(th) * fb.x_threequarter, st.q[7] - std::sin(th) * fb.x_threequarter,
+    const FoilBody& fb = m.foils[trail];
+    const int o = 3 * (trail + 1);
+    const double th = st.q[o + 2];
+    wk->prune(st.q[o]);
+    wk->induced(st.q[o] + std::cos(th) * fb.x_threequarter, st.q[o + 1] - std::sin(th) * fb.x_threequarter,
                 st.wake_u, st.wake_w);
   };
   auto record_wake = [&](const Outputs& o) {
     if (wk)
-      wk->update(o.trailing_edge[0][0], o.trailing_edge[0][1], o.quarter_chord[0][0],
-                 o.quarter_chord[0][1], o.circulation[0]);
+      wk->update(o.trailing_edge[lead][0], o.trailing_edge[lead][1], o.quarter_chord[lead][0],
+                 o.quarter_chord[lead][1], o.circulation[lead]);
   };
 
   sum.constraint_residual_max = m.system.residual(s.q).cwiseAbs().maxCoeff();

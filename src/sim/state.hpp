@@ -22,7 +22,8 @@ struct State {
   /// SeparationLag), then the vortex-lift model's lagged lift deficits [foil1 y, foil2 y]
   /// (hydro/foil.hpp VortexLift).
   VecAero aero = (VecAero() << 0, 0, 0, 0, 1, 1, 0, 0, 0, 0).finished();
-  /// Velocity induced by the bow foils' wake at the stern foils' 3/4-chord point, m/s, earth
+  /// Velocity induced by the bow foils' wake at the stern foils' 3/4-chord point (Model::wake_lead
+  /// says which pair leads), m/s, earth
   /// frame (hydro/tandem_wake.hpp; zero unless Coefficients::foil_tandem_wake > 0). An input set
   /// by the simulator once per step from the wake it records, held through the step's stages.
   double wake_u = 0, wake_w = 0;
@@ -44,7 +45,7 @@ struct Outputs {
   double alpha[2] = {0, 0};       ///< foil angle of attack at 3/4 chord, rad
   /// Bound circulation per unit span of each foil pair, m^2/s (+ counter-clockwise in the x-z
   /// plane: lift up for water flowing aft), its trailing edge and quarter chord (earth x, z, m);
-  /// filled only when Coefficients::foil_tandem_wake > 0 (the wake records pair #1's).
+  /// filled only when Coefficients::foil_tandem_wake > 0 (the wake records the leading pair's).
   double circulation[2] = {0, 0};
   double trailing_edge[2][2] = {}, quarter_chord[2][2] = {};
   double eta_cg = 0;              ///< wave elevation at the hull CG's x, m

@@ -518,6 +518,11 @@ TEST(Cli, ErrorsNameTheCommandTheKindOfValueAndTheExactValue) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
   EXPECT_NE(r.err.find("unknown command 'bogus': one of forecast, simulate"), std::string::npos) << r.err;
+  // No command at all, or an option in its place (session-13 audit: "A subcommand is required").
+  r = wavecat("--bogus");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("a command is required: forecast, simulate"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got '--bogus'"), std::string::npos) << r.err;
   r = wavecat("--version");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("wavecat ", 0), 0u) << r.out;

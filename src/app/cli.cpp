@@ -478,7 +478,15 @@ int run_cli(int argc, char** argv) {
     std::cerr << "wavecat: error: " << printable(msg) << "\n";
     return 2;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
+    std::string msg = e.what();
+    // CLI11's "A subcommand is required" names neither the commands nor what was given instead
+    // (`wavecat --bogus` said only that).
+    if (msg == "A subcommand is required") {
+      msg = "a command is required: forecast, simulate, sweep, optimise, balance, calibrate, validate or params "
+            "(wavecat --help)";
+      if (argc > 1) msg += "; got '" + std::string(argv[1]) + "'";
+    }
+    std::cerr << "wavecat: error: " << printable(msg) << "\n";
     return 2;
   }
   // What a command printed must have reached standard output: `forecast --json > /dev/full`

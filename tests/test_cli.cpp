@@ -818,7 +818,7 @@ TEST(Cli, OutputsReplaceOnlyFilesWavecatWrote) {
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("another wavecat process is writing this file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another process is writing this file"), std::string::npos) << r.err;
   EXPECT_EQ(read_file(locked), "# wavecat sweep: running\n");
   fs::remove_all(d);
 }
@@ -864,6 +864,28 @@ TEST(Cli, ADurationTooShortForEverySeaStateIsRefusedUpFront) {
   EXPECT_NE(text.find(",invalid,"), std::string::npos) << text;
   EXPECT_NE(text.find(",ok,"), std::string::npos) << text;
   fs::remove(out);
+}
+
+// Reference: the session-13 review. `calibrate --start F --out F` continues a fit in place
+// (README) also when F was written by hand; the replace-only-wavecat-outputs rule refused it.
+// A one-iteration fit on the tank cells with 40 s runs keeps the test short.
+TEST(Cli, CalibrateContinuesAHandWrittenStartFileInPlace) {
+  const fs::path d = temp_path("cal_inplace");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::string decl = read_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/calibration.toml");
+  decl.replace(decl.find("duration = 300.0"), 16, "duration = 40.0");
+  decl.replace(decl.find("max_iterations = 15"), 19, "max_iterations = 1");
+  // Data paths in the declaration are relative to it: point them at the bundled data.
+  { std::ofstream(d / "decl.toml") << decl; }
+  const std::string start = (d / "c.toml").string();
+  { std::ofstream(start) << "[coef]\nfoil_lift_slope = 0.93\n"; }
+  const Result r = wavecat("calibrate --config " + quote((d / "decl.toml").string()) + " --data " +
+                           quote(std::string(WAVECAT_SOURCE_ROOT) + "/data/reference") + " --fit tank --start " +
+                           quote(start) + " --out " + quote(start) + " --report " + quote((d / "r.md").string()));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read_file(start).rfind("# Model coefficients fitted by `wavecat calibrate`", 0), 0u);
+  fs::remove_all(d);
 }
 
 TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {

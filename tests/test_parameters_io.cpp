@@ -1,6 +1,11 @@
 // The parameter registry (vessel/parameters.hpp) and the vessel/coefficient files
 // (vessel/vessel_io.hpp): ranges, messages, exact round trips and file:line:col diagnostics.
 #include <gtest/gtest.h>
+#include <iterator>
+#include <csignal>
+#include <sys/wait.h>
+#include <sys/file.h>
+#include <fcntl.h>
 
 #include <filesystem>
 #include <unistd.h>
@@ -386,3 +391,37 @@ TEST(ParameterFiles, EmptyFileIsRefusedAndPartialFileListsWhatItLeavesUnset) {
             std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+std::string slurp_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+// Reference: the session-13 review: `simulate --out F` checked F's lock when it started and
+// renamed over F at the end although a sweep had begun writing F meanwhile (its rows were lost
+// in an unlinked inode). commit_temporary checks again just before the rename.
+TEST(OutputFiles, TheFinalRenameChecksTheLockAgain) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("wavecat_late_lock_" + std::to_string(::getpid()) + ".csv")).string(), tmp = path + ".tmp";
+  { std::ofstream(path) << "# wavecat sweep: started after the simulate\n"; }
+  const OutputTarget target = resolve_output(path, "--out");  // free at the start
+  const int fd = ::open(path.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::flock(fd, LOCK_EX);
+    ::sleep(30);
+    ::_exit(0);
+  }
+  ::close(fd);
+  ::usleep(200000);
+  { std::ofstream(tmp) << "# wavecat simulate: the history\n"; }
+  EXPECT_THROW(commit_temporary(tmp, target, "--out"), std::runtime_error);
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_EQ(slurp_text(path), "# wavecat sweep: started after the simulate\n");
+  EXPECT_FALSE(std::filesystem::exists(tmp));
+  std::filesystem::remove(path);
+}
+

@@ -506,7 +506,7 @@ TEST(SweepCli, SecondWriterOfALockedOutputStopsAndLeavesItAlone) {
     const CliRun r = run_wavecat(kSmall + " --out locked.csv" + extra, d);
     EXPECT_EQ(r.rc, 1) << extra;
     EXPECT_TRUE(one_line(r.err)) << r.err;
-    EXPECT_NE(r.err.find("--out locked.csv: another wavecat process is writing this file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--out locked.csv: another process is writing this file"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(f), before) << extra;
   }
   const CliRun o = run_wavecat("optimise --vary foil1.x=0.5:1.0 --wave-height 0.25 --wavelength 8 --max-evals 2 "
@@ -675,4 +675,15 @@ TEST(SweepParsing, AnAssignmentWithoutANameSaysSo) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("--set =5: no parameter name before '='"), std::string::npos) << e.what();
   }
+}
+
+// Reference: the session-13 review: a sweep killed inside its first line ("# wavec") is resumed
+// from scratch (the resume check accepts a prefix of the comment), not refused as "not a
+// wavecat output" by the output rule.
+TEST(SweepCli, ResumeOfATornFirstLineStartsAfresh) {
+  const fs::path d = scratch();
+  { std::ofstream(d / "t.csv", std::ios::binary | std::ios::trunc) << "# wavec"; }
+  const CliRun r = run_wavecat("sweep --wave-height 0.25 --wavelength 8 --duration 20 --resume --out t.csv", d);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(slurp(d / "t.csv").rfind("# wavecat sweep:", 0), 0u);
 }

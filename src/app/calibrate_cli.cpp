@@ -121,6 +121,8 @@ int run_calibrate(const CalibrateOptions& o) {
                              : (std::filesystem::path(out).parent_path() / "REPORT.md").string();
   // Fail before the fit, not after it, when an output cannot be written (a missing directory, a
   // directory, a read-only file); then both files are written together or neither is.
+  // `--start F --out F` continues a fit in place, as asked, whoever wrote F (io/files.hpp).
+  if (!o.start_file.empty() && same_file(out, o.start_file)) permit_replacing(out);
   resolve_output(out, "--out");
   resolve_output(report, "--report");
   if (same_file(out, report))

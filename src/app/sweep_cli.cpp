@@ -214,7 +214,8 @@ int cmd_sweep(const SweepOptions& o) {
   }
   // An existing file wavecat did not write (a mistyped --out naming the bundled data), a
   // directory, a directory this user cannot write in: refused before the lock creates anything.
-  resolve_output(o.out, "--out");
+  // (--resume: the file was vetted above, a torn first line "# wavec" included.)
+  resolve_output(o.out, "--out", !o.resume);
   // One writer per output file: a second sweep (or a --resume while the first still runs) on
   // the same --out stops here instead of interleaving rows (io/files.hpp OutputFileLock).
   const OutputFileLock out_lock("--out", o.out);

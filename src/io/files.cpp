@@ -219,7 +219,15 @@ OutputFileLock::OutputFileLock(const std::string& option, const std::string& pat
     fd_ = -1;
     return;
   }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
+  // Retried for ~0.1 s: another command's probe (resolve_output) holds a shared lock for an
+  // instant, and must not make a starting sweep refuse its file.
+  bool locked = false;
+  for (int attempt = 0; attempt < 20 && !locked; ++attempt) {
+    locked = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+    if (!locked && errno != EWOULDBLOCK) break;
+    if (!locked) ::usleep(5000);
+  }
+  if (locked) {
     std::lock_guard<std::mutex> g(g_locked_mutex);
     key_ = {static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)};
     g_locked.insert(key_);
@@ -230,8 +238,8 @@ OutputFileLock::OutputFileLock(const std::string& option, const std::string& pat
   fd_ = -1;
   if (err == EWOULDBLOCK)
     throw std::runtime_error(where(path, option) +
-                             ": another wavecat process is writing this file (it holds its lock); wait for it to "
-                             "finish or choose another file");
+                             ": another process is writing this file (it holds a lock on it: a running wavecat sweep or "
+                             "optimise?); wait for it to finish or choose another file");
 }
 
 OutputFileLock::~OutputFileLock() {
@@ -280,11 +288,13 @@ void require_not_locked_elsewhere(const std::string& path, const std::string& sh
     std::lock_guard<std::mutex> g(g_locked_mutex);
     ours = g_locked.count({static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)}) > 0;
   }
-  const bool busy = !ours && ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  // A shared lock: it conflicts with a writer's exclusive one and not with another probe. (While
+  // it is held, a writer starting that instant waits: OutputFileLock retries briefly.)
+  const bool busy = !ours && ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // drops the probe's lock
   if (busy)
-    throw std::runtime_error(shown + ": another wavecat process is writing this file (it holds its lock); wait for it "
-                             "to finish or choose another file");
+    throw std::runtime_error(shown + ": another process is writing this file (it holds a lock on it: a running "
+                             "wavecat sweep or optimise?); wait for it to finish or choose another file");
 }
 
 /// Throws "WHERE: cannot write file (directory DIR: reason)" when this user may not create files
@@ -363,6 +373,14 @@ std::FILE* open_output_file(const std::string& path, bool append) {
 }
 
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {
+  // Checked again at the end of the work: a sweep may have started writing the file since
+  // (simulate's 20,000 s run renamed over a sweep that had begun meanwhile; session-13 review).
+  try {
+    require_not_locked_elsewhere(target.path, where(target.path, option));
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
   if (target.exists) {  // best effort: the content matters more
     ::chmod(tmp.c_str(), target.mode);
     if (::geteuid() == 0 && ::chown(tmp.c_str(), target.uid, target.gid) != 0) {

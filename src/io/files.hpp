@@ -124,7 +124,7 @@ bool same_file(const std::string& a, const std::string& b);
 /// when missing, so that a second command writing the same file fails at once instead of
 /// interleaving its rows with the first one's (two sweeps on one --out left duplicated rows, and
 /// a --resume of a file still being written read a moving target). Throws std::runtime_error
-/// "OPTION PATH: another wavecat process is writing this file ...". A file that cannot be opened
+/// "OPTION PATH: another process is writing this file ...". A file that cannot be opened
 /// or locked (missing directory, a filesystem without locks) is left to the writer's own error:
 /// the lock guards against a second writer, it is not a precondition of writing. Only regular
 /// files are locked: devices (every `--out /dev/null` shares one inode) and descriptors

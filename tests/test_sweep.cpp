@@ -513,7 +513,7 @@ TEST(SweepCli, SecondWriterOfALockedOutputStopsAndLeavesItAlone) {
                                "--duration 20 --history locked.csv", d);
   EXPECT_EQ(o.rc, 1);
   EXPECT_TRUE(one_line(o.err)) << o.err;
-  EXPECT_NE(o.err.find("--history locked.csv: another wavecat process"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("--history locked.csv: another process is writing this file"), std::string::npos) << o.err;
   EXPECT_EQ(slurp(f), before);
   ::close(fd);  // released: the same sweep now writes the file
   const CliRun r = run_wavecat(kSmall + " --out locked.csv", d);

@@ -48,6 +48,63 @@ TEST(TandemWake, ASteadyLiftLeavesTheHorseshoeDownwashBehindTheFoil) {
   EXPECT_NEAR(u, 0.0, 1e-6);
 }
 
+// The same horseshoe with the simulator's settings (core and spacing c/4 = 0.12 m, reach 4 m):
+// the vortex-lattice core scales a segment's velocity by r^2 / (r^2 + rc^2) at perpendicular
+// distance r (legs at h = 0.55 m, the bound vortex at d = 3.36 m), and the bound vortex, 3.36 m
+// away, must be inside the reach (it closes the rings).
+TEST(TandemWake, TheCoredHorseshoeWithTheSimulatorsSettings) {
+  TandemWake::Params p;  // the defaults the simulator overrides only for span, spacing and core
+  p.span = 1.1;
+  p.spacing = 0.12;
+  p.core_radius = 0.12;
+  TandemWake wake(p);
+  const double G = 0.4, d = 3.0, h = 0.55, rc = 0.12, lb = 0.36;
+  double x = 0.0;
+  for (int k = 0; k <= 10000; ++k) {  // 100 m at 0.01 m per step: elements every 0.12 m
+    x = 0.01 * k;
+    wake.update(x, -0.75, x + lb, -0.75, G);
+  }
+  double u = 0, w = 0;
+  const double xq = x - d;
+  wake.induced(xq, -0.75, u, w);
+  // Legs from the bound vortex (x + lb) back past the reach (4 m behind the point: the legs'
+  // elements beyond it are skipped), bound vortex at d + lb.
+  const double a = d + lb, back = 4.0;
+  const double legs = 2.0 * G / (4 * M_PI) * h / (h * h + rc * rc) *
+                      (a / std::sqrt(a * a + h * h) + back / std::sqrt(back * back + h * h));
+  const double bound = G / (4 * M_PI) * a / (a * a + rc * rc) * 2.0 * h / std::sqrt(h * h + a * a);
+  EXPECT_NEAR(w, -(legs + bound), 0.02 * (legs + bound));
+}
+
+// The 2-D limit: a very wide foil (span 400 m) whose circulation oscillates, G = G0 sin(omega t),
+// sailing at V leaves a sheet gamma(x) = -(dG/dt) / V = -(G0 omega / V) cos(kappa x),
+// kappa = omega / V; on the sheet it induces w = (gamma0 / 2) sin(kappa x) (the Hilbert transform
+// of the cosine), of amplitude omega G0 / (2 V). This pins the sign of the shed vortices and
+// which circulation each ring carries.
+TEST(TandemWake, AnOscillatingWideFoilInducesHalfTheSheetStrength) {
+  TandemWake::Params p;
+  p.span = 400.0;
+  p.spacing = 0.0099;
+  p.core_radius = 0.002;
+  p.reach = 200.0;
+  p.max_elements = 100000;
+  TandemWake wake(p);
+  const double G0 = 0.3, omega = 2.0, V = 1.0, kappa = omega / V;
+  double x = 0.0;
+  for (int k = 0; k <= 6000; ++k) {  // 60 m of sheet
+    const double t = 0.01 * k;
+    x = V * t;
+    wake.update(x, 0.0, x + 0.001, 0.0, G0 * std::sin(omega * t));
+  }
+  const double amp = omega * G0 / (2 * V);
+  for (double xq = 20.0; xq < 40.0; xq += 0.73) {  // far from both ends of the sheet
+    double u = 0, w = 0;
+    wake.induced(xq + 0.005, 0.0, u, w);  // between two elements
+    const double expected = -amp * std::sin(kappa * (xq + 0.005));
+    EXPECT_NEAR(w, expected, 0.05 * amp) << "x = " << xq;
+  }
+}
+
 // Kelvin: a foil whose circulation changes sheds the difference; with constant circulation in
 // the past and no lift now, the sheet behind is a vortex ring pair, and the far field of a wake
 // dies out: 20 m ahead of everything the induced velocity is below 1e-4 of that near the wake.

@@ -281,8 +281,8 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 87.8, 3.0);
   EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 65.5, 3.0);
   EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 34.3, 3.0);
-  // The tandem wake at the shipped coefficients (fitted without it): 38.3 % in session 13.
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 38.3, 3.0);
+  // The tandem wake at the shipped coefficients (fitted without it): 39.5 % in session 13.
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 39.5, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
   // per file), measured in session 11: the stall spread refitted to 600 s runs beats the shipped
   // fit on the CFD and the tank speeds (9.7 and 6.7 % against 10.7 and 11.7 %), dynamic stall and
@@ -305,7 +305,7 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(after("I025_dynamic_stall_refit", 0), 26.6, 1.5) << r.out;
   EXPECT_NEAR(after("K025_vortex_lift", 0), 25.6, 1.5) << r.out;
   // Session 13: the bow foils' wake at the stern foils, refitted (variants/L_tandem_wake.toml).
-  EXPECT_NEAR(after("L_tandem_wake", 0), 15.9, 1.5) << r.out;
+  EXPECT_NEAR(after("L_tandem_wake", 0), 15.3, 1.5) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

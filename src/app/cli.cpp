@@ -493,10 +493,12 @@ int run_cli(int argc, char** argv) {
   // exited 0 with nothing written (session-13 audit). The stream's error shows only when its
   // buffer is flushed, so flush and check once the command is done.
   auto checked_stdout = [](int rc) {
+    errno = 0;
     std::cout.flush();
     const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+    const int err = errno;  // of the failing flush, before anything else can change it
     if (!failed) return rc;
-    std::cerr << "wavecat: error: cannot write to standard output (" << std::strerror(errno ? errno : EIO) << ")\n";
+    std::cerr << "wavecat: error: cannot write to standard output (" << std::strerror(err ? err : EIO) << ")\n";
     return rc != 0 ? rc : 1;
   };
   try {

@@ -196,13 +196,15 @@ int cmd_optimise(const OptimiseOptions& o) {
   const std::vector<WaveSpec> waves = objective_waves(spec);
   for (std::size_t k = 0; k < waves.size(); ++k) {
     try {
-      require_duration_holds_a_period(RegularWave(waves[k]), spec.base.run.duration, spec.base.build.ramp_periods);
+      (void)RegularWave(waves[k]);
     } catch (const std::invalid_argument& e) {
       // A sea state from the file: name the file and line, as the file's other errors do.
       if (spec.objective == ObjectiveKind::WeightedSpeed && k < spec.sea_states.size() && spec.sea_states[k].line > 0)
         throw std::invalid_argument(o.sea_states + ":" + std::to_string(spec.sea_states[k].line) + ": " + e.what());
       throw;
     }
+    // The run options against that wave: not the sea-state file's fault, so no FILE:LINE.
+    require_duration_holds_a_period(RegularWave(waves[k]), spec.base.run.duration, spec.base.build.ramp_periods);
   }
 
   std::unique_ptr<CheckedLineWriter> hist;

@@ -64,13 +64,14 @@ Summary release_from_tow(const CaseSpec& base, double speed, double tow_time) {
   ro.stop_when_steady = false;
   ro.duration = tow_time;
   State held;
-  (void)run(mt, rest_state(mt), ro, &held);
+  TandemWake wake;  // the bow foils' wake (when that variant is on) goes on behind the released boat
+  (void)run(mt, rest_state(mt), ro, &held, &wake);
   BuildOptions free = base.build;
   free.switches.tow_speed = std::numeric_limits<double>::quiet_NaN();
   const Model mf = build_model(base.vessel, base.coef, base.wave, free);
   RunOptions rf = base.run;
   rf.observer = nullptr;
-  return run(mf, held, rf);
+  return run(mf, held, rf, nullptr, &wake);
 }
 
 std::vector<BalancePoint> towed_balance(const CaseSpec& base, const std::vector<double>& speeds,

@@ -74,8 +74,8 @@ void TandemWake::induced(double x, double z, double& u, double& w) const {
     segment(nx, -h, nz, e.x, -h, e.z, x, z, Gn, rc2, u, w);
     segment(e.x, h, e.z, nx, h, nz, x, z, Gn, rc2, u, w);
   }
-  // The bound vortex (lifting line) itself, along -y.
-  if (n > 0 && near(xb_, zb_)) segment(xb_, h, zb_, xb_, -h, zb_, x, z, Gb_, rc2, u, w);
+  // The bound vortex (lifting line) itself, along -y: always (it closes the rings).
+  if (n > 0) segment(xb_, h, zb_, xb_, -h, zb_, x, z, Gb_, rc2, u, w);
 }
 
 }  // namespace wavecat

@@ -22,13 +22,19 @@
 // segments, with a core of radius `core_radius` (vortex-lattice smoothing) so that a foil
 // passing through the sheet sees a finite velocity.
 //
-// Left out (documented so the variant is read for what it is): the wake moves neither with the
-// orbital velocity of the waves nor by its self-induction (it stays where it was shed; the
-// orbital excursion at the foils' depth is ~0.07 m at 0.25 m / 8 m against the 0.55 m half span);
-// the two demihulls' foil pairs do not see each other (2.5 m apart); the stern foils' own wake
-// and their upstream influence on the bow foils are not modelled; in deep stall the "circulation"
-// is the lift component of the normal force. The induced velocity is evaluated once per time
-// step (frozen within it), a first-order forcing error of ~1e-3 of its change per period.
+// Left out, and why the variant is experimental: the wake moves neither with the orbital
+// velocity of the waves (~0.07 m excursion at the foils' depth at 0.25 m / 8 m) nor by its
+// self-induction. The second dominates: the sheet's own 0.1-0.2 m/s over the 3.6-9 s it takes to
+// reach the stern foils would move it 0.4-1.8 m, while frozen it lies at the stern foils' depth,
+// so they pass through its vortices at about the core radius and the answer depends on that
+// numerical radius (session-13 review, 0.25 m / 8 m with the shipped coefficients: V_C 0.33,
+// 0.33, 0.44 and 0.85 m/s for cores of 0.06, 0.12, 0.24 and 0.48 m, the wake's velocity then
+// held over each step; without the wake 0.83).
+// Convecting the elements by their mutual induction (O(N^2), ~100 elements) is the next step.
+// Also left out: the two demihulls' foil pairs do not see each other (2.5 m apart); the stern
+// foils' own wake and their upstream influence on the bow foils; in deep stall the
+// "circulation" is the lift component of the normal force. The wake is frozen through a time
+// step and its velocity evaluated at every RK4 stage (the simulator, sim/simulator.cpp).
 #include <cstddef>
 #include <deque>
 
@@ -40,7 +46,10 @@ class TandemWake {
     double span = 1.1;          ///< span of one foil (lifting line), m
     double spacing = 0.12;      ///< trailing-edge travel through the water between elements, m
     double core_radius = 0.12;  ///< vortex core radius, m
-    double reach = 3.0;         ///< elements farther than this from the evaluation point are skipped, m
+    /// Wake elements farther than this from the evaluation point are skipped, m: beyond the
+    /// 3.2 m from the bow foils' bound vortex to the stern foils' 3/4 chord (the bound vortex
+    /// itself is always included).
+    double reach = 4.0;
     std::size_t max_elements = 2000;  ///< oldest dropped beyond this (a boat dithering in place)
   };
 

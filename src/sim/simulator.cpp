@@ -123,15 +123,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   RK4Work w;
   Outputs out;
   Vec4 lam;
-  auto rhs = [&](const State& st, Vec9& qdd, VecAero& aero_rate, Outputs* o) {
-    ++sum.rhs_evaluations;
-    if (!evaluate(m, st, qdd, lam, o, &aero_rate) || !qdd.allFinite())
-      throw SimulationDiverged(st.t, "singular or non-finite equations of motion");
-  };
-
   // The bow foils' wake at the stern foils (hydro/tandem_wake.hpp), when that variant is on: the
-  // induced velocity is set from the wake before each step's first evaluation, and the bow foils'
-  // state after it is recorded.
+  // wake is frozen through a step (elements recorded from the bow foils' state after it), and
+  // its velocity is evaluated at every stage's stern-foil position (held over the step, it moved
+  // 0.25 m / 6 m at 0.0125 s from 0.381 to 0.491 m/s; session-13 review).
   TandemWake::Params wake_params;
   const int lead = m.wake_lead, trail = 1 - lead;  // the pair nearer the bow sheds the wake
   wake_params.span = m.vessel.foil[lead].span;
@@ -145,18 +140,30 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     const FoilBody& fb = m.foils[trail];
     const int o = 3 * (trail + 1);
     const double th = st.q[o + 2];
-    wk->prune(st.q[o]);
     wk->induced(st.q[o] + std::cos(th) * fb.x_threequarter, st.q[o + 1] - std::sin(th) * fb.x_threequarter,
                 st.wake_u, st.wake_w);
   };
   auto record_wake = [&](const Outputs& o) {
-    if (wk)
-      wk->update(o.trailing_edge[lead][0], o.trailing_edge[lead][1], o.quarter_chord[lead][0],
+    if (!wk) return;
+    wk->prune(s.q[3 * (trail + 1)]);
+    wk->update(o.trailing_edge[lead][0], o.trailing_edge[lead][1], o.quarter_chord[lead][0],
                  o.quarter_chord[lead][1], o.circulation[lead]);
   };
 
+  auto rhs = [&](const State& st, Vec9& qdd, VecAero& aero_rate, Outputs* o) {
+    ++sum.rhs_evaluations;
+    bool ok;
+    if (wk) {
+      State sw = st;
+      set_wake_velocity(sw);
+      ok = evaluate(m, sw, qdd, lam, o, &aero_rate);
+    } else {
+      ok = evaluate(m, st, qdd, lam, o, &aero_rate);
+    }
+    if (!ok || !qdd.allFinite()) throw SimulationDiverged(st.t, "singular or non-finite equations of motion");
+  };
+
   sum.constraint_residual_max = m.system.residual(s.q).cwiseAbs().maxCoeff();
-  set_wake_velocity(s);
   rhs(s, w.a1, w.r1, &out);
   record_wake(out);
   Sample prev = sample_of(s, out);
@@ -273,7 +280,6 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (std::abs(s.q[1] - z0) > heave_limit)
       throw SimulationDiverged(s.t, "hull heave beyond " + g10(heave_limit) + " m from rest");
 
-    set_wake_velocity(s);
     rhs(s, w.a1, w.r1, &out);  // derivative for the next step, and the outputs at this state
     record_wake(out);
     for (int i = 0; i < 2; ++i) {

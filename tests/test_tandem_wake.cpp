@@ -105,6 +105,29 @@ TEST(TandemWake, AnOscillatingWideFoilInducesHalfTheSheetStrength) {
   }
 }
 
+// Kelvin and closure: a foil whose circulation steps from 0 to G leaves a starting vortex and
+// trailing legs that begin at the same element (each ring carries the circulation of its newer
+// end), so the wake with the bound vortex is a closed vortex ring whose far field falls as
+// 1/r^3 (a missing starting vortex would leave the legs' 1/r^2 field). Whether the legs start
+// at the starting vortex or one element (0.12 m) later is below what this far field resolves.
+TEST(TandemWake, AStepInCirculationLeavesAClosedRing) {
+  TandemWake::Params p;
+  p.span = 1.1;
+  p.spacing = 0.12;
+  p.core_radius = 0.0;
+  p.reach = 1000.0;
+  TandemWake wake(p);
+  for (int k = 0; k <= 50; ++k) {
+    const double x = 0.12 * k;
+    wake.update(x, 0.0, x + 0.36, 0.0, k < 20 ? 0.0 : 1.0);
+  }
+  double u1 = 0, w1 = 0, u2 = 0, w2 = 0;
+  wake.induced(6.36 + 20.0, 0.0, u1, w1);  // ahead of the bound vortex, in the wake's plane
+  wake.induced(6.36 + 40.0, 0.0, u2, w2);
+  ASSERT_NE(w1, 0.0);
+  EXPECT_NEAR(w2 / w1, 0.125, 0.03);  // (20 / 40)^3 for a dipole, 0.25 for an open segment
+}
+
 // Kelvin: a foil whose circulation changes sheds the difference; with constant circulation in
 // the past and no lift now, the sheet behind is a vortex ring pair, and the far field of a wake
 // dies out: 20 m ahead of everything the induced velocity is below 1e-4 of that near the wake.

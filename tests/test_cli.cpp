@@ -930,3 +930,24 @@ TEST(Cli, ATowedForecastOffItsSetSpeedSaysSo) {
   ASSERT_EQ(slow.status, 0) << slow.err;
   EXPECT_EQ(slow.out.find("the carriage held"), std::string::npos) << slow.out;
 }
+
+// Reference: the session-13 input audit: a calibrate killed during its fit printed nothing.
+// It now says how far it got and that neither output was written (both are written together
+// at the end), then dies of the signal.
+TEST(Cli, AnInterruptedCalibrationSaysNothingWasWritten) {
+  const fs::path d = temp_path("cal_intr");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string out = (d / "c.toml").string(), err = (d / "err.txt").string();
+  const std::string cmd = quote(WAVECAT_BINARY) + " calibrate --out " + quote(out) + " 2> " + quote(err) +
+                          " & pid=$!; sleep 2; kill -TERM $pid; wait $pid; exit $?";
+  const int st = std::system(("bash -c " + quote(cmd)).c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 143);  // 128 + SIGTERM (a background job of a script ignores SIGINT)
+  const std::string text = read_file(err);
+  EXPECT_NE(text.find("wavecat calibrate: interrupted after "), std::string::npos) << text;
+  EXPECT_NE(text.find(" of 15 iterations; nothing written (" + out), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(d / "REPORT.md"));
+  fs::remove_all(d);
+}

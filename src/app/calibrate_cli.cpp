@@ -114,7 +114,11 @@ int run_calibrate(const CalibrateOptions& o) {
   fo.fit = o.fit;
   fo.exclude = o.exclude;
   fo.threads = threads_or_default(o.threads);
-  if (!o.quiet) fo.progress = print_progress;
+  const bool quiet = o.quiet;
+  fo.progress = [quiet](const FitProgress& p) {
+    if (!quiet) print_progress(p);
+    InterruptNotice::progress(static_cast<std::size_t>(p.iteration));
+  };
   fit_datasets(fo.fit, fo.exclude);  // validate the options before the first forecast
   const std::string out = o.out.empty() ? default_coefficients_path() : o.out;
   const std::string report = !o.report.empty() ? o.report
@@ -127,7 +131,13 @@ int run_calibrate(const CalibrateOptions& o) {
   resolve_output(report, "--report");
   if (same_file(out, report))
     throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
-  FitResult r = calibrate(v, start, ref, cfg, fo);
+  // Ctrl-C or kill during the fit says what was (not) written, as sweep and optimise do.
+  FitResult r;
+  {
+    const InterruptNotice notice("wavecat calibrate: interrupted after ", static_cast<std::size_t>(cfg.max_iterations),
+                                 " iterations; nothing written (" + out + " and " + report + " unchanged)");
+    r = calibrate(v, start, ref, cfg, fo);
+  }
   // The report first: should the second rename fail, a new report beside the old coefficients
   // (which forecasts keep using) is the lesser harm than new coefficients without their report.
   write_files_atomically({{report, fit_report_text(r), "--report"}, {out, coefficients_file_text(r), "--out"}});

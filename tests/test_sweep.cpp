@@ -687,3 +687,14 @@ TEST(SweepCli, ResumeOfATornFirstLineStartsAfresh) {
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(slurp(d / "t.csv").rfind("# wavecat sweep:", 0), 0u);
 }
+
+// Reference: the session-13 input audit: the varied parameters' columns (named as `wavecat
+// params` names them, as the design issue asks) carried no unit. The comment line states them.
+TEST(SweepCli, TheCommentLineGivesTheVariedParametersUnits) {
+  const fs::path d = scratch();
+  const CliRun r = run_wavecat("sweep --vary foil1.stiffness=150,300 --vary foil1.stop_angle=30 --wave-height 0.2 "
+                               "--wavelength 8 --duration 20 --out u.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string first = lines_of(slurp(d / "u.csv"))[0];
+  EXPECT_NE(first.find(" units: foil1.stiffness N m/rad; foil1.stop_angle deg [fingerprint "), std::string::npos) << first;
+}

@@ -100,6 +100,16 @@ std::string command_summary(const SweepOptions& o, const SweepSpec& spec, std::s
   for (const auto& a : o.sets) s += " --set " + a;
   s += " (" + std::to_string(ncases) + " cases: " + std::to_string(design_count(spec)) + " designs x " +
        std::to_string(sea_state_count(spec)) + " sea states)";
+  // The varied parameters' columns carry their `wavecat params` names (the design issue asks for
+  // them unchanged), so their units are stated here.
+  if (!spec.parameters.empty()) {
+    s += " units:";
+    for (const auto& p : spec.parameters) {
+      const ParamInfo* info = find_parameter(p.name);
+      s += " " + p.name + " " + (info ? info->unit : std::string("?")) + ";";
+    }
+    s.pop_back();
+  }
   return s;
 }
 

@@ -496,3 +496,19 @@ TEST(OptimiseCli, AnUnsettledOptimumIsSaidSo) {
   ASSERT_EQ(t.rc, 0) << t.err;
   EXPECT_NE(t.out.find("(NOT steady)"), std::string::npos) << t.out;
 }
+
+// Reference: the session-13 input audit: the history's variable columns carried no unit. The
+// comment line states them next to the objective's (objective=NAME stays last for tools/plot).
+TEST(OptimiseCli, TheHistoryCommentGivesTheVariablesUnits) {
+  const std::string h = (std::filesystem::temp_directory_path() / ("wavecat_hist_units_" + std::to_string(::getpid()) + ".csv")).string();
+  std::filesystem::remove(h);
+  const std::string cmd = std::string(WAVECAT_BINARY) + " optimise --vary foil1.x=0.4:0.6 --vary foil1.stiffness=80:120 "
+                          "--wave-height 0.25 --wavelength 8 --max-evals 2 --duration 60 --history " + h + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream f(h);
+  std::string first;
+  std::getline(f, first);
+  EXPECT_NE(first.find("(maximised, m/s; foil1.x in m; foil1.stiffness in N m/rad) objective=velocity_mean_mps"),
+            std::string::npos) << first;
+  std::filesystem::remove(h);
+}

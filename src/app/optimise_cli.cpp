@@ -113,7 +113,13 @@ std::string command_summary(const OptimiseOptions& o, const OptimiseSpec& spec, 
        " --wave-theory " + o.theory + " --depth " + format_shortest(o.depth) + " --dt " + format_shortest(o.dt) + " --duration " +
        format_shortest(o.duration) + " --vessel " + vessel_path + " --coefficients " + coef_path;
   for (const auto& a : o.sets) s += " --set " + a;
-  s += " --objective " + std::string(objective_name(spec.objective)) + " (maximised, m/s) objective=" +
+  // The units of the variables' columns too (named as `wavecat params` names them).
+  std::string units;
+  for (const auto& v : spec.variables) {
+    const ParamInfo* info = find_parameter(v.name);
+    units += "; " + v.name + " in " + (info ? info->unit : std::string("?"));
+  }
+  s += " --objective " + std::string(objective_name(spec.objective)) + " (maximised, m/s" + units + ") objective=" +
        objective_quantity(spec.objective);
   return s;
 }

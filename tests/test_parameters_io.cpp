@@ -425,3 +425,20 @@ TEST(OutputFiles, TheFinalRenameChecksTheLockAgain) {
   std::filesystem::remove(path);
 }
 
+
+// Reference: the session-13 input audit: `[[hull]]` (one bracket too many) was reported as
+// "'hull' must be inside a [section]", which reads as if the section were missing.
+TEST(ParameterFiles, AnArrayOfTablesIsNamedAsSuch) {
+  const std::string f = (std::filesystem::temp_directory_path() / ("wavecat_aot_" + std::to_string(::getpid()) + ".toml")).string();
+  { std::ofstream(f) << "[[hull]]\nlength = 4\n"; }
+  Vessel v;
+  Coefficients c;
+  try {
+    load_parameter_file(f, false, v, c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":1:1: [[hull]] is an array of tables; write the section as [hull]"),
+              std::string::npos) << e.what();
+  }
+  std::filesystem::remove(f);
+}

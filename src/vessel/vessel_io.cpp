@@ -36,9 +36,14 @@ void load_parameter_file(const std::string& path, bool coefficients_file, Vessel
   std::set<std::string> seen;
   for (auto&& [section, node] : tbl) {
     const toml::table* sec = node.as_table();
-    if (!sec)
+    if (!sec) {
+      // [[hull]] (an array of tables) is a section written with one bracket too many.
+      if (node.is_array_of_tables())
+        throw std::runtime_error(where(path, node.source()) + ": [[" + std::string(section.str()) +
+                                 "]] is an array of tables; write the section as [" + std::string(section.str()) + "]");
       throw std::runtime_error(where(path, node.source()) + ": '" + std::string(section.str()) +
                                "' must be inside a [section]");
+    }
     // Coefficient files carry fit results besides [coef]: these tables are read by calibration
     // and validation code, and skipped here. Any other table is a typo and an error.
     if (coefficients_file && section.str() != "coef") {

@@ -394,7 +394,7 @@ std::string format_validation(const ValidationReport& r) {
     o << b;
   };
   for (const auto& d : r.datasets) table(d);
-  o << "\nTank validation (paper Table 6 form; D = tank, S = simulation, E = D - S; U_V^2 = U_D^2 + U_SN^2,\n"
+  o << "\nTank validation (paper Table 6 form; V_C in m/s: D = tank, S = simulation, E = D - S, and the U columns; U_V^2 = U_D^2 + U_SN^2,\n"
        "U_D = 2.5 % of D; model U_SN = sqrt(U_dt^2 + U_avg^2) from its own dt/2 and averaging-window study;\n"
        "CFD U_SN = the paper's grid + time-step uncertainty, " ;
   std::snprintf(b, sizeof b, "%.1f %% of S; U_coef = propagated coefficient sigma, not in U_V)\n", 100 * r.U_SN_cfd_relative);

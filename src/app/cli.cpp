@@ -501,16 +501,20 @@ int run_cli(int argc, char** argv) {
     std::cerr << "wavecat: error: cannot write to standard output (" << std::strerror(err ? err : EIO) << ")\n";
     return rc != 0 ? rc : 1;
   };
+  auto dispatch = [&]() -> int {
+    if (*f) return cmd_forecast(fo);
+    if (*s) return cmd_simulate(so, sim_out);
+    if (*p) return cmd_params(params_json, po);
+    if (*sw) return run_sweep();
+    if (*cal) return run_calibrate();
+    if (*val) return run_validate();
+    if (*opt) return run_optimise();
+    if (*bal) return run_balance();
+    return 1;
+  };
   try {
     for (CLI::App* sub : app.get_subcommands()) require_distinct_files(sub);
-    if (*f) return checked_stdout(cmd_forecast(fo));
-    if (*s) return checked_stdout(cmd_simulate(so, sim_out));
-    if (*p) return checked_stdout(cmd_params(params_json, po));
-    if (*sw) return checked_stdout(run_sweep());
-    if (*cal) return checked_stdout(run_calibrate());
-    if (*val) return checked_stdout(run_validate());
-    if (*opt) return checked_stdout(run_optimise());
-    if (*bal) return checked_stdout(run_balance());
+    return checked_stdout(dispatch());
   } catch (const SimulationDiverged& e) {
     std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
     return 3;
@@ -523,7 +527,6 @@ int run_cli(int argc, char** argv) {
     std::cerr << "wavecat: error: " << printable(msg) << "\n";
     return 1;
   }
-  return 1;
 }
 
 }  // namespace wavecat::app

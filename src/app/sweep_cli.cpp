@@ -188,12 +188,9 @@ int cmd_sweep(const SweepOptions& o) {
     std::string first_refusal;
     bool some_fit = cases.empty();
     for (const SweepCase& c : cases) {
-      WaveSpec w = spec.base.wave;
-      w.height = c.sea.wave_height;
-      w.wavelength = c.sea.wavelength;
-      w.heading = c.sea.heading;
       try {
-        require_duration_holds_a_period(RegularWave(w), spec.base.run.duration, spec.base.build.ramp_periods);
+        require_duration_holds_a_period(RegularWave(sea_state_wave(spec.base.wave, c.sea)), spec.base.run.duration,
+                                        spec.base.build.ramp_periods);
         some_fit = true;
         break;
       } catch (const std::invalid_argument& e) {
@@ -210,7 +207,11 @@ int cmd_sweep(const SweepOptions& o) {
   // overwritten; a sweep killed before its two header lines were complete left a prefix of them.
   // --resume reads the file back and cuts its torn tail: a device, pipe or descriptor
   // (/dev/stdout, whose reopening reaches whatever file the shell redirected) cannot be.
-  if (o.resume && resolve_output(o.out, "--out", false).in_place)
+  // An existing file wavecat did not write (a mistyped --out naming the bundled data), a
+  // directory, a directory this user cannot write in: refused before the lock creates anything.
+  // (--resume vets the file itself just below, a torn first line "# wavec" included.)
+  const OutputTarget out_target = resolve_output(o.out, "--out", !o.resume);
+  if (o.resume && out_target.in_place)
     throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
   if (o.resume) {
     if (std::ifstream head{o.out, std::ios::binary}) {
@@ -222,10 +223,6 @@ int cmd_sweep(const SweepOptions& o) {
                                  std::string(kSweepCommentPrefix) + "'); remove the file or drop --resume");
     }
   }
-  // An existing file wavecat did not write (a mistyped --out naming the bundled data), a
-  // directory, a directory this user cannot write in: refused before the lock creates anything.
-  // (--resume: the file was vetted above, a torn first line "# wavec" included.)
-  resolve_output(o.out, "--out", !o.resume);
   // One writer per output file: a second sweep (or a --resume while the first still runs) on
   // the same --out stops here instead of interleaving rows (io/files.hpp OutputFileLock).
   const OutputFileLock out_lock("--out", o.out);

@@ -301,6 +301,14 @@ std::vector<SweepCase> expand_cases(const SweepSpec& spec) {
   return out;
 }
 
+WaveSpec sea_state_wave(const WaveSpec& base, const SeaState& s) {
+  WaveSpec w = base;
+  w.height = s.wave_height;
+  w.wavelength = s.wavelength;
+  w.heading = s.heading;
+  return w;
+}
+
 CaseSpec case_spec(const SweepSpec& spec, const SweepCase& c) {
   CaseSpec cs = spec.base;
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
@@ -309,9 +317,7 @@ CaseSpec case_spec(const SweepSpec& spec, const SweepCase& c) {
     set_parameter(*p, c.parameter_values.at(k), cs.vessel, cs.coef);
   }
   check_vessel_consistency(cs.vessel);
-  cs.wave.height = c.sea.wave_height;
-  cs.wave.wavelength = c.sea.wavelength;
-  cs.wave.heading = c.sea.heading;
+  cs.wave = sea_state_wave(spec.base.wave, c.sea);
   return cs;
 }
 

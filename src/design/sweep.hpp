@@ -115,6 +115,8 @@ std::vector<SweepCase> expand_cases(const SweepSpec& spec);
 /// The forecast input of one case: base with the parameters set and the sea state applied.
 /// Throws std::invalid_argument for out-of-range values or an inconsistent vessel.
 CaseSpec case_spec(const SweepSpec& spec, const SweepCase& c);
+/// `base` with the sea state's height, wavelength and heading (the wave of case_spec).
+WaveSpec sea_state_wave(const WaveSpec& base, const SeaState& s);
 
 /// Runs one case; never throws for model failures: invalid input -> Invalid, SimulationDiverged
 /// or non-finite results -> Diverged.

@@ -203,6 +203,16 @@ namespace {
 /// such a file (a sweep's sort at the end) must not take the lock for another process's.
 std::mutex g_locked_mutex;
 std::set<std::pair<unsigned long, unsigned long>> g_locked;
+
+std::pair<unsigned long, unsigned long> inode_key(const struct stat& st) {
+  return {static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)};
+}
+
+/// The refusal when another process holds the lock on an output.
+std::runtime_error locked_elsewhere(const std::string& shown) {
+  return std::runtime_error(shown + ": another process is writing this file (it holds a lock on it: a running wavecat "
+                                    "sweep or optimise?); wait for it to finish or choose another file");
+}
 }  // namespace
 
 OutputFileLock::OutputFileLock(const std::string& option, const std::string& path) {
@@ -229,17 +239,14 @@ OutputFileLock::OutputFileLock(const std::string& option, const std::string& pat
   }
   if (locked) {
     std::lock_guard<std::mutex> g(g_locked_mutex);
-    key_ = {static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)};
+    key_ = inode_key(st);
     g_locked.insert(key_);
     return;
   }
   const int err = errno;
   ::close(fd_);
   fd_ = -1;
-  if (err == EWOULDBLOCK)
-    throw std::runtime_error(where(path, option) +
-                             ": another process is writing this file (it holds a lock on it: a running wavecat sweep or "
-                             "optimise?); wait for it to finish or choose another file");
+  if (err == EWOULDBLOCK) throw locked_elsewhere(where(path, option));
 }
 
 OutputFileLock::~OutputFileLock() {
@@ -286,15 +293,13 @@ void require_not_locked_elsewhere(const std::string& path, const std::string& sh
   bool ours = false;
   if (::fstat(fd, &st) == 0) {
     std::lock_guard<std::mutex> g(g_locked_mutex);
-    ours = g_locked.count({static_cast<unsigned long>(st.st_dev), static_cast<unsigned long>(st.st_ino)}) > 0;
+    ours = g_locked.count(inode_key(st)) > 0;
   }
   // A shared lock: it conflicts with a writer's exclusive one and not with another probe. (While
   // it is held, a writer starting that instant waits: OutputFileLock retries briefly.)
   const bool busy = !ours && ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // drops the probe's lock
-  if (busy)
-    throw std::runtime_error(shown + ": another process is writing this file (it holds a lock on it: a running "
-                             "wavecat sweep or optimise?); wait for it to finish or choose another file");
+  if (busy) throw locked_elsewhere(shown);
 }
 
 /// Throws "WHERE: cannot write file (directory DIR: reason)" when this user may not create files

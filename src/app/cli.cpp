@@ -493,12 +493,21 @@ int run_cli(int argc, char** argv) {
   // exited 0 with nothing written (session-13 audit). The stream's error shows only when its
   // buffer is flushed, so flush and check once the command is done.
   auto checked_stdout = [](int rc) {
+    // cout shares stdout's buffer (sync_with_stdio), so its flush is the failing write: take
+    // errno there, not after the second, empty fflush (which reported EIO for /dev/full's ENOSPC).
     errno = 0;
     std::cout.flush();
-    const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
-    const int err = errno;  // of the failing flush, before anything else can change it
+    int err = errno;
+    bool failed = !std::cout;
+    if (std::fflush(stdout) != 0) {
+      failed = true;
+      if (err == 0) err = errno;
+    }
+    failed = failed || std::ferror(stdout);
     if (!failed) return rc;
-    std::cerr << "wavecat: error: cannot write to standard output (" << std::strerror(err ? err : EIO) << ")\n";
+    // (A write that failed earlier, while the command ran, left no errno to report.)
+    std::cerr << "wavecat: error: cannot write to standard output"
+              << (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) << "\n";
     return rc != 0 ? rc : 1;
   };
   auto dispatch = [&]() -> int {

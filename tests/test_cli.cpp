@@ -336,11 +336,11 @@ TEST(Cli, NoBandGivesTheSameSpeedWithoutTheSigmaBand) {
   const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_TRUE(ja["velocity_std_mps"].is_null());
   EXPECT_EQ(ja["velocity_mean_mps"].get<double>(), jb["velocity_mean_mps"].get<double>());
-  // The shipped coefficients carry a covariance, so the default forecast has its band: 0.0484 m/s
-  // at this cell (calibration/REPORT.md sigmas propagated; measured in session 14 with its refit),
+  // The shipped coefficients carry a covariance, so the default forecast has its band: 0.0611 m/s
+  // at this cell (calibration/REPORT.md sigmas propagated; measured in session 15 with its refit),
   // within 20 %.
   ASSERT_TRUE(jb["velocity_std_mps"].is_number()) << b.out;
-  EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0484, 0.2 * 0.0484);
+  EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0611, 0.2 * 0.0611);
 }
 
 // `calibrate --out` into a directory that does not exist fails at once, naming the directory,

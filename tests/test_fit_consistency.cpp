@@ -11,40 +11,40 @@
 namespace wavecat {
 namespace {
 
-// Reference: the session-14 refits (calibration/README.md, "Session 14"). One of them, at cost
-// 89.4 (its fitted coefficients below, from its REPORT), fitted 0.20 m / 8 m with a 300 s window
-// of 0.5146 m/s while the forecast of the same set goes on to 0.681 m/s: the check must flag it
-// metastable. The shipped set at 0.25 m / 8 m (window 0.8313 m/s, calibration/REPORT.md) is
+// Reference: the session-15 refits (calibration/README.md, "Session 15"). One of them, at cost
+// 89.0 (its fitted coefficients below, from its REPORT), fitted 0.25 m / 8 m with a 300 s window
+// of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
+// metastable. The shipped set at 0.25 m / 8 m (window 0.8319 m/s, calibration/REPORT.md) is
 // steady well inside both runs and must not be flagged, at dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   Vessel v;
   Coefficients c;
   load_parameter_file(default_vessel_path(), false, v, c);
   Coefficients rejected = c;
-  rejected.form_factor = 1.9694325534905277;
-  rejected.added_resistance_motion = 1.5631850447883362;
-  rejected.added_resistance_empirical = 1.4600569410125921;
-  rejected.added_resistance_exponent = 2.0252054944394748;
-  rejected.hull_radiation_damping = 2.842358111247401;
-  rejected.hull_viscous_heave = 0.94479593715799493;
-  rejected.foil_lift_slope = 0.91660934022694185;
-  rejected.hinge_stiffness = 0.74639916573246523;
+  rejected.form_factor = 1.9413559153181124;
+  rejected.added_resistance_motion = 1.7820394342214654;
+  rejected.added_resistance_empirical = 1.5692329586174452;
+  rejected.added_resistance_exponent = 1.7955132861390404;
+  rejected.hull_radiation_damping = 2.3866561663616124;
+  rejected.hull_viscous_heave = 0.60324790251421034;
+  rejected.foil_lift_slope = 0.9203133500955234;
+  rejected.hinge_stiffness = 0.90491212763986295;
   EvalOptions e;  // the fit's run options: dt 0.025 s (calibration.toml [run])
   e.dt = 0.025;
-  const auto bad = fit_consistency(v, rejected, {{0.20, 8.0}}, {0.5146}, e, 2);
+  const auto bad = fit_consistency(v, rejected, {{0.25, 8.0}}, {0.6821}, e, 2);
   ASSERT_EQ(bad.size(), 1u);
-  std::cout << "[measured] rejected refit at 0.20 m / 8 m: window 0.5146, forecast " << bad[0].forecast
+  std::cout << "[measured] rejected refit at 0.25 m / 8 m: window 0.6821, forecast " << bad[0].forecast
             << ", at dt/2 " << bad[0].forecast_half << " m/s\n";
   EXPECT_TRUE(bad[0].metastable);
-  EXPECT_GT(bad[0].forecast, 0.6);
+  EXPECT_LT(bad[0].forecast, 0.65);
 
   Coefficients shipped = c;
   load_parameter_file(default_coefficients_path(), true, v, shipped);
-  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.8313}, e, 2);
+  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.8319}, e, 2);
   ASSERT_EQ(good.size(), 1u);
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
-  EXPECT_NEAR(good[0].forecast, 0.8317, 0.005);
+  EXPECT_NEAR(good[0].forecast, 0.8319, 0.005);
   const std::string md = fit_consistency_markdown(good, e.dt);
   EXPECT_NE(md.find("**0 metastable, 0 step-sensitive of 1 cells.**"), std::string::npos) << md;
   EXPECT_NE(fit_consistency_markdown(bad, e.dt).find("| metastable"), std::string::npos);

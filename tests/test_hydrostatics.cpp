@@ -101,6 +101,38 @@ TEST(HullAddedMass, LewisCoefficientMatchesExactSectionsAndTheModelUsesHalfBread
   EXPECT_NEAR(m.strip_heave_added_mass, expected, 1e-9 * expected);
 }
 
+// Reference: G. I. Taylor (1928) / Morison et al. (1950): a body small against the wavelength in
+// a fluid accelerating at du/dt feels the inertia force (rho V + a11) du/dt, the Froude-Krylov
+// part rho V du/dt plus the diffraction part a11 du/dt (C_M = 1 + C_a). With the same du/dt at
+// every strip the hull's strip sum must be exactly that, with a11 the model's surge added mass;
+// the version it replaces had the Froude-Krylov part alone (5 % low for C_a = 0.05).
+TEST(HullSurgeWaveForce, IsTaylorsInertiaForceDisplacedPlusAddedMassTimesFluidAcceleration) {
+  // A long, low wave (lambda = 120 m, 40 x the hull): du/dt varies by < 0.2 % along the hull.
+  const WaveSpec w{0.05, 120.0};
+  BuildOptions bo;
+  bo.switches.hull_resistance = false;
+  const Model m = default_model(w, bo);
+  ASSERT_GT(m.hull_surge_added_mass, 0.0);
+  State s = assemble_state(m, 0.0, m.rest_z, m.rest_theta, m.rest_phi[0], m.rest_phi[1]);
+  // The hull's CG station, at the section centroids' mean depth at rest.
+  const double xc = s.q[0], zc = m.fk_sampling_z0 + 0.5 * (m.strips.n - 1) * m.fk_sampling_dz;
+  double best = 3.0 * m.ramp_time;  // after the ramp, at the largest |du/dt| (0.05 s grid)
+  for (int k = 0; k < 400; ++k) {
+    const double t = 3.0 * m.ramp_time + 0.05 * k;
+    if (std::abs(m.wave.flow(xc, zc, t).ut) > std::abs(m.wave.flow(xc, zc, best).ut)) best = t;
+  }
+  s.t = best;
+  const double ut = m.wave.flow(xc, zc, s.t).ut;
+  Vec9 qdd;
+  Vec4 lambda;
+  Outputs o;
+  ASSERT_TRUE(evaluate(m, s, qdd, lambda, &o));
+  const double expected = (m.env.rho * m.displacement_volume + m.hull_surge_added_mass) * ut;
+  std::cout << "[measured] hull surge wave force " << o.hull_froude_krylov_x << " N, (rho V + a11) du/dt "
+            << expected << " N, rho V du/dt alone " << m.env.rho * m.displacement_volume * ut << " N\n";
+  EXPECT_NEAR(o.hull_froude_krylov_x, expected, 5e-3 * std::abs(expected));
+}
+
 // Reference: the Froude-Krylov force is minus the integral of the undisturbed wave pressure
 // gradient over the body, rho V Du/Dt of the FLUID (linear waves: du/dt at the point); it does
 // not depend on how the body moves. With the foils' added mass set to zero and circulation off,

@@ -5,7 +5,8 @@
 // let through still shows here. A deliberate model change must update the calibration and these
 // numbers together (measured in session 10 with the 0.025 s default step, the 0.2 % steady
 // tolerance and the calibration refitted at that step; re-measured in session 14 after the hull
-// and foil physics fixes and their refit; calibration/REPORT.md lists the same cells).
+// and foil physics fixes and their refit, and in session 15 after the surge diffraction force
+// and its refit; calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
 #include "support/shipped_case.hpp"
@@ -20,10 +21,10 @@ using wavecat_test::shipped_case;
 // (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
 TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
-      {0.25, 8.0, 0.8316540821, 47.4926},
-      {0.20, 6.0, 0.5395515667, 33.4953},
-      {0.30, 12.0, 0.4298054284, 14.8547},
-      {0.15, 10.0, 0.1901565159, 3.77031},
+      {0.25, 8.0, 0.8318598386, 47.3877},
+      {0.20, 6.0, 0.5412774983, 33.4799},
+      {0.30, 12.0, 0.4180522973, 14.3582},
+      {0.15, 10.0, 0.1900905803, 3.77100},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

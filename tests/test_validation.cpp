@@ -78,13 +78,14 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   bool all = true;
   for (const auto& c : j["checks"]) all = all && c["pass"].get<bool>();
   EXPECT_EQ(all, pass);
-  // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 14 after
-  // the hull and foil physics fixes and their refit, fit and runs at the 0.025 s step: CFD V_C
-  // 10.5 %, tank V_C 11.2 %, T_S 50.3 %, R_hull 30.2 %; session 10-13: 10.7 / 11.7 / 49.4 / 30.7 %):
+  // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 15 after
+  // the surge diffraction force and its refit, fit and runs at the 0.025 s step: CFD V_C 11.1 %,
+  // tank V_C 11.9 %, T_S 50.9 %, R_hull 30.0 %; session 14: 10.5 / 11.2 / 50.3 / 30.2 %;
+  // sessions 10-13: 10.7 / 11.7 / 49.4 / 30.7 %):
   // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
-      {"cfd_velocity", 0.1050}, {"tank_velocity", 0.1116}, {"cfd_thrust", 0.5026}, {"cfd_resistance", 0.3024}};
+      {"cfd_velocity", 0.1110}, {"tank_velocity", 0.1193}, {"cfd_thrust", 0.5092}, {"cfd_resistance", 0.2997}};
   for (const auto& f : fit)
     EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.
@@ -269,31 +270,32 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     if (p == std::string::npos) return -1.0;
     return std::stod(r.out.substr(p + name.size()));
   };
-  // The shipped row is the main report's figure (calibration/REPORT.md: 10.5 %, session 14).
-  EXPECT_NEAR(cfd_err("shipped (quasi-steady lift)"), 10.5, 1.0);
+  // The shipped row is the main report's figure (calibration/REPORT.md: 11.1 %, session 15).
+  EXPECT_NEAR(cfd_err("shipped (quasi-steady lift)"), 11.1, 1.0);
   // Switching off either fitted added-resistance term must make the speeds much worse: the fit
   // put them there for a reason (measured 71.6 % and 87.5 %; a variant switch that silently did
-  // nothing would leave the shipped 10.5 %).
+  // nothing would leave the shipped 11.1 %).
   EXPECT_GT(cfd_err("no empirical added resistance"), 40.0);
   EXPECT_GT(cfd_err("no Gerritsma-Beukelman added resistance"), 40.0);
   // The Michell wave making is ~0.3 N of ~48 N at these speeds: a small change either way.
-  EXPECT_NEAR(cfd_err("no Michell wave making"), 10.3, 1.0);
+  EXPECT_NEAR(cfd_err("no Michell wave making"), 11.2, 1.0);  // session 15 (10.3 % in 14)
   // The unsteady and stall variants, not refitted, as measured at d2de896 (87.8, 65.5, 34.3 %;
   // 86.2 and 65.2 % once their lift increments carried induced drag, session 12; 85.0, 65.6 and
-  // 34.5 % after the session-14 physics fixes and refit):
+  // 34.5 % after the session-14 physics fixes and refit; 84.5, 65.6, 34.7 % in session 15):
   // pinned to +-3 points, so a change in the Wagner/Jones states, the separation lag or the
   // stall spread (none of which the shipped set uses) is seen here.
-  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 85.0, 3.0);
+  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 84.5, 3.0);
   EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 65.6, 3.0);
-  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 34.5, 3.0);
+  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 34.7, 3.0);
   // The tandem wake at the shipped coefficients (fitted without it): 39.5 % in session 13, 38.5 %
-  // in session 14.
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 38.5, 3.0);
+  // in session 14, 39.2 % in session 15.
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 39.2, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
-  // per file), all refitted in session 14 after the hull and foil physics fixes: the stall spread
-  // refitted to 600 s runs beats the shipped fit on the CFD and the tank speeds (8.7 and 8.5 %
-  // against 10.5 and 11.2 %; session 11-13: 9.7 and 6.7 %), dynamic stall and the vortex lift stay
-  // far worse (31.5 and 38.9 %; 26.6 and 25.6 % in sessions 12-13). Pinned to +-1.5 points: a refitted variant
+  // per file), all refitted in session 15 after the surge diffraction force: the stall spread
+  // refitted to 600 s runs beats the shipped fit on the CFD and the tank speeds (9.6 and 9.3 %
+  // against 11.1 and 11.9 %; session 14: 8.7 and 8.5 %, sessions 11-13: 9.7 and 6.7 %), dynamic
+  // stall and the vortex lift stay far worse (30.5 and 31.9 %; 31.5 and 38.9 % in session 14,
+  // 26.6 and 25.6 % in sessions 12-13). Pinned to +-1.5 points: a refitted variant
   // file that stopped loading (its switches silently off) or a model change that lost J's gain
   // shows here.
   const auto after = [&](const std::string& name, int column) {
@@ -306,13 +308,13 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     return x;
   };
   EXPECT_NE(r.out.find("Model variants with their own fitted coefficients"), std::string::npos) << r.out;
-  EXPECT_NEAR(after("J600_stall_spread_long_runs", 0), 8.7, 1.5) << r.out;
-  EXPECT_NEAR(after("J600_stall_spread_long_runs", 1), 8.5, 1.5) << r.out;
-  EXPECT_NEAR(after("I025_dynamic_stall_refit", 0), 31.5, 1.5) << r.out;
-  EXPECT_NEAR(after("K025_vortex_lift", 0), 38.9, 1.5) << r.out;
+  EXPECT_NEAR(after("J600_stall_spread_long_runs", 0), 9.6, 1.5) << r.out;
+  EXPECT_NEAR(after("J600_stall_spread_long_runs", 1), 9.3, 1.5) << r.out;
+  EXPECT_NEAR(after("I025_dynamic_stall_refit", 0), 30.5, 1.5) << r.out;
+  EXPECT_NEAR(after("K025_vortex_lift", 0), 31.9, 1.5) << r.out;
   // Session 13: the bow foils' wake at the stern foils, refitted (variants/L_tandem_wake.toml;
-  // 15.3 % in session 13, 16.6 % refitted in session 14).
-  EXPECT_NEAR(after("L_tandem_wake", 0), 16.6, 1.5) << r.out;
+  // 15.3 % in session 13, 16.6 % refitted in session 14, 17.2 % in session 15).
+  EXPECT_NEAR(after("L_tandem_wake", 0), 17.2, 1.5) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

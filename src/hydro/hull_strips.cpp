@@ -63,9 +63,10 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     Fz -= b33 * wr;
     Fz -= visc * s.bwl0[i] * std::abs(wr) * wr * s.dx[i];
     out.b33_wr2[i] = b33 * wr * wr;
-    // Froude-Krylov surge force of the still-water sectional area, sampled at the strip's depth
-    // at rest: ~zero mean (the mean wave forces come from the added-resistance terms).
-    const double Fx = rho * s.area0[i] * s.dx[i] * f.ut_rest[i];
+    // Surge wave force of the still-water sectional area, Froude-Krylov plus diffraction
+    // (StripMotion::surge_wave_density), sampled at the centroid's depth at rest: ~zero mean
+    // (the mean wave forces come from the added-resistance terms).
+    const double Fx = m.surge_wave_density * s.area0[i] * s.dx[i] * f.ut_rest[i];
     out.fx[i] = Fx;
     out.fz[i] = Fz;
     out.moment[i] = dpx * Fx + dpz * Fz;
@@ -132,7 +133,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d abs_wr = lanes4::abs(wr);
     Fz -= visc * bwl0 * abs_wr * wr * dx;
     store(out.b33_wr2 + i, b33 * wr * wr);
-    const v4d Fx = rho * load(s.area0 + i) * dx * load(f.ut_rest + i);
+    const v4d Fx = m.surge_wave_density * load(s.area0 + i) * dx * load(f.ut_rest + i);
     store(out.fx + i, Fx);
     store(out.fz + i, Fz);
     store(out.moment + i, dpx * Fx + dpz * Fz);

@@ -60,11 +60,17 @@ struct StripMotion {
   double omega_sq = 0;          ///< encounter frequency squared (radiation damping), rad^2/s^2
   double damping_prefactor = 0; ///< rho g^2 4 exp(-2 omega^2 T/g) / omega^3 times the coefficient
   double viscous_heave = 0;     ///< quadratic viscous heave damping coefficient, -
+  /// rho (1 + C_a11), kg/m^3: the surge wave force per unit sectional volume and fluid
+  /// acceleration, Froude-Krylov (rho) plus its diffraction part (rho C_a11, the surge added mass
+  /// a11 = C_a11 rho V spread over the strips by sectional area). G. I. Taylor's long-wave
+  /// inertia force (rho V + a11) du/dt, Morison's C_M = 1 + C_a; the hull's own -a11 du_hull/dt
+  /// is in the mass matrix. (Until session 15 the diffraction part was missing: ~5 % low.)
+  double surge_wave_density = 1025;
 };
 
 /// Per-strip results.
 struct StripForces {
-  alignas(64) double fx[kMaxStrips];      ///< surge force (Froude-Krylov), N
+  alignas(64) double fx[kMaxStrips];      ///< surge wave force (Froude-Krylov + diffraction), N
   alignas(64) double fz[kMaxStrips];      ///< heave force, N
   alignas(64) double moment[kMaxStrips];  ///< generalized pitch moment (dp/dtheta . F), N m
   alignas(64) double dz_dtheta[kMaxStrips]; ///< centroid point's dz/dtheta (mass-matrix coupling), m

@@ -106,6 +106,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   sm.omega_sq = w2;
   sm.damping_prefactor = damp_pre;
   sm.viscous_heave = cf.hull_viscous_heave;
+  sm.surge_wave_density = rho * (1.0 + cf.hull_surge_added_mass);
   StripForces sf;
   strip_forces(m.section, m.strips, flow, sm, sf);
   double fhx = fh[0], fhz = fh[1], fht = fh[2];
@@ -229,12 +230,16 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     // gradient, rho V times the FLUID's acceleration (linear waves: du/dt at the point), which
     // does not depend on how the foil moves. (Until session 14 it took the added-mass term's
     // derivative along the foil's path, about U/c ~ 23 % off at 0.83 m/s; physics audit.)
+    // It is the dynamic part of the same undisturbed-pressure integral as the buoyancy, so it
+    // acts where the buoyancy does, at the section centroid (until session 15 at the mid-chord:
+    // ~0.3 N m about the hinge), while the added-mass forces act at the mid-chord.
     const double rV = rho * fb.volume;
-    const double Fncx = Fs * ecx + Fn * nx + rV * fm.ut;
-    const double Fncz = Fs * ecz + Fn * nz + rV * fm.wt;
+    const double Fax = Fs * ecx + Fn * nx, Faz = Fs * ecz + Fn * nz;
+    const double Fkx = rV * fm.ut, Fkz = rV * fm.wt;
+    const double Fncx = Fax + Fkx;
     ffx += Fncx;
-    ffz += Fncz;
-    fft += pm.dpx * Fncx + pm.dpz * Fncz;
+    ffz += Faz + Fkz;
+    fft += pm.dpx * Fax + pm.dpz * Faz + (-sn * fb.x_centroid) * Fkx + (-c * fb.x_centroid) * Fkz;
     foil_fx[i] += Fncx;
     // Added mass m33 along the normal at the mid-chord: m33 jn jn^T with jn = (n, n . dp/dtheta).
     const double jn[3] = {nx, nz, nx * pm.dpx + nz * pm.dpz};

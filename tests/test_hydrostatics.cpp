@@ -174,5 +174,65 @@ TEST(FoilFroudeKrylov, ForceIsTheFluidAccelerationTimesDisplacedMassWhateverTheF
   }
 }
 
+// Reference: buoyancy and the Froude-Krylov force are the static and dynamic parts of one
+// integral, minus the undisturbed pressure over the foil's surface, rho V (g e_z + Du/Dt) for a
+// body small against the wavelength; both act at the centroid of the displaced volume (here the
+// NACA section's area centroid, 0.42 c). With the foils' added mass, circulation, spring, damper
+// and stops switched off, the only forces on a foil besides its weight are those two and the
+// hinge force, so its equations of motion, read back from evaluate() (q'' and the hinge force
+// lambda, the hull's force on the foil at the pivot), must give the moment of rho V (g + du/dt)
+// about the CG with the centroid as arm. Until session 15 the Froude-Krylov part acted at the
+// mid-chord: 0.08 c further from the centroid, ~0.3 N m at 0.25 m / 8 m.
+TEST(FoilFroudeKrylov, ActsAtTheCentroidLikeTheBuoyancy) {
+  const WaveSpec w{0.25, 8.0};
+  BuildOptions bo;
+  bo.switches.foil_circulatory = false;
+  bo.switches.hull_resistance = false;
+  Model m = default_model(w, bo);
+  for (FoilBody& f : m.foils) {
+    f.m33 = f.m55 = 0.0;
+    f.stiffness = f.damping = 0.0;
+    f.stop_angle = 10.0;  // rad: never reached
+    // The vessel's foils have their CG at the centroid (x_centroid = 0), where both moments
+    // vanish; a CG 0.1 m aft of it makes the arm, and so the line of action, visible.
+    f.x_centroid += 0.1;
+  }
+  State s = assemble_state(m, 1.3, m.rest_z, m.rest_theta, m.rest_phi[0], m.rest_phi[1]);
+  for (int i = 0; i < 2; ++i) {
+    const FoilBody& f = m.foils[i];
+    ASSERT_GT(std::abs(f.x_mid - f.x_centroid), 0.05 * f.chord);
+    const int o = 3 * (i + 1);
+    const double th = s.q[o + 2], c = std::cos(th), sn = std::sin(th);
+    const double xm = s.q[o] + c * f.x_mid, zm = s.q[o + 1] - sn * f.x_mid;
+    // After the ramp, at the largest |dw/dt| at the mid-chord (0.01 s grid).
+    double best = 3.0 * m.ramp_time;
+    for (int k = 0; k < 400; ++k) {
+      const double t = 3.0 * m.ramp_time + 0.01 * k;
+      if (std::abs(m.wave.flow(xm, zm, t).wt) > std::abs(m.wave.flow(xm, zm, best).wt)) best = t;
+    }
+    s.t = best;
+    const FlowPoint fl = m.wave.flow(xm, zm, s.t);
+    ASSERT_GT(std::abs(fl.wt), 0.3);
+    Vec9 qdd;
+    Vec4 lambda;
+    ASSERT_TRUE(evaluate(m, s, qdd, lambda));
+    const double lx = lambda[2 * i], lz = lambda[2 * i + 1];
+    // The foil's generalized forces implied by its equations of motion, M q'' = f + J^T lambda,
+    // M = diag(m, m, I) here, J^T lambda = (lx, lz, dp_pivot/dtheta . lambda).
+    const double fx = f.mass * qdd[o] - lx, fz = f.mass * qdd[o + 1] - lz;
+    const double ft = f.inertia * qdd[o + 2] - ((-sn * f.x_pivot) * lx + (-c * f.x_pivot) * lz);
+    const double rV = m.env.rho * f.volume;
+    const double Px = rV * fl.ut, Pz = rV * (m.env.g + fl.wt);  // pressure force, N
+    const double expected = (-sn * f.x_centroid) * Px + (-c * f.x_centroid) * Pz;
+    const double at_mid = (-sn * f.x_centroid) * 0.0 + (-c * f.x_centroid) * rV * m.env.g +
+                          (-sn * f.x_mid) * Px + (-c * f.x_mid) * rV * fl.wt;
+    std::cout << "[measured] foil pair " << i + 1 << " moment about its CG " << ft << " N m, rho V (g + Du/Dt) at the centroid "
+              << expected << " N m, Froude-Krylov at the mid-chord " << at_mid << " N m\n";
+    EXPECT_NEAR(fx, Px, 1e-6 * std::abs(Pz));
+    EXPECT_NEAR(fz, Pz - f.mass * m.env.g, 1e-6 * std::abs(Pz));
+    EXPECT_NEAR(ft, expected, 1e-6 * std::abs(Pz));
+  }
+}
+
 }  // namespace
 }  // namespace wavecat

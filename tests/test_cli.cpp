@@ -838,6 +838,23 @@ TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
     EXPECT_EQ(lines_of(text).size(), 1u) << text;
     EXPECT_NE(text.find("cannot write to standard output"), std::string::npos) << text;
   }
+  // Started with stdout closed (`>&-`) the result has nowhere to go: that is the same failed
+  // write, not a success (session 15; it used to exit 0 with the result thrown away). A sweep
+  // still writes its whole CSV; only its summary line on stdout is lost, and it says so.
+  const std::string csv = temp_path("closed_stdout.csv");
+  for (const std::string cmd : {"forecast --wave-height 0.25 --wavelength 8 --json --no-band", "params"}) {
+    const int st = std::system((quote(WAVECAT_BINARY) + " " + cmd + " >&- 2> " + quote(err)).c_str());
+    ASSERT_TRUE(WIFEXITED(st)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(st), 1) << cmd;
+    EXPECT_NE(read_file(err).find("cannot write to standard output"), std::string::npos) << read_file(err);
+  }
+  const int st = std::system((quote(WAVECAT_BINARY) + " sweep --wave-height 0.2 --wavelength 8 --duration 40 --out " +
+                              quote(csv) + " >&- 2> " + quote(err)).c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 1) << read_file(err);
+  EXPECT_NE(read_file(err).find("cannot write to standard output"), std::string::npos) << read_file(err);
+  EXPECT_EQ(lines_of(read_file(csv)).size(), 3u) << read_file(csv);  // comment, header, one row
+  fs::remove(csv);
   fs::remove(err);
 }
 

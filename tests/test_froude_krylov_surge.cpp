@@ -1,5 +1,6 @@
-// The hull's Froude-Krylov surge force rho A0 du/dt (src/sim/dynamics.cpp) is a linear force: its
-// mean over whole encounter periods must vanish, because the model's mean wave forces come from
+// The hull's surge wave force rho (1 + C_a11) A0 du/dt, Froude-Krylov plus diffraction
+// (src/sim/dynamics.cpp), is a linear force: its mean over whole encounter periods must vanish,
+// because the model's mean wave forces come from
 // the added-resistance terms (README, "hull"). The modelling notes warn that sampling it at moving
 // points gives a spurious mean; this checks that it does not, and that the old sampling at the
 // heaving and pitching points did (ModelSwitches::froude_krylov_surge_at_rest_depth = false).

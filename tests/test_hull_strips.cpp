@@ -112,6 +112,7 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
     m.damping_prefactor = 2.3 * 1025.0 * 9.81 * 9.81 * 4.0 * std::exp(-2 * 3.4 * 3.4 * 0.3 / 9.81) /
                           (3.4 * 3.4 * 3.4);
     m.viscous_heave = 0.55;
+    m.surge_wave_density = 1025.0 * 1.05;  // Froude-Krylov + diffraction, C_a11 = 0.05
     StripForces a, b;
     strip_forces(sec, s, f, m, a);
     strip_forces_reference(sec, s, f, m, b);
@@ -141,7 +142,7 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       const double A = std::sin(std::min(0.5 * M_PI, m.omega_sq * s.bwl0[i] / (2.0 * g)));
       const double b33 = m.damping_prefactor * A * A * s.dx[i];
       Fz -= b33 * wr + 0.5 * rho * m.viscous_heave * s.bwl0[i] * std::abs(wr) * wr * s.dx[i];
-      const double Fx = rho * s.area0[i] * s.dx[i] * f.ut_rest[i];
+      const double Fx = m.surge_wave_density * s.area0[i] * s.dx[i] * f.ut_rest[i];
       const Vec3 gf = generalized_force(Vec2(Fx, Fz), pk.dp_dtheta);
       const double tol = 1e-12 * (1.0 + std::abs(Fz));
       EXPECT_NEAR(a.fz[i], gf[1], tol) << i;

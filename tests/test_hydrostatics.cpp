@@ -182,7 +182,7 @@ TEST(FoilFroudeKrylov, ForceIsTheFluidAccelerationTimesDisplacedMassWhateverTheF
 // hinge force, so its equations of motion, read back from evaluate() (q'' and the hinge force
 // lambda, the hull's force on the foil at the pivot), must give the moment of rho V (g + du/dt)
 // about the CG with the centroid as arm. Until session 15 the Froude-Krylov part acted at the
-// mid-chord: 0.08 c further from the centroid, ~0.3 N m at 0.25 m / 8 m.
+// mid-chord, 0.038 m from the centroid: ~0.3 N m at 0.25 m / 8 m.
 TEST(FoilFroudeKrylov, ActsAtTheCentroidLikeTheBuoyancy) {
   const WaveSpec w{0.25, 8.0};
   BuildOptions bo;
@@ -193,26 +193,36 @@ TEST(FoilFroudeKrylov, ActsAtTheCentroidLikeTheBuoyancy) {
     f.m33 = f.m55 = 0.0;
     f.stiffness = f.damping = 0.0;
     f.stop_angle = 10.0;  // rad: never reached
-    // The vessel's foils have their CG at the centroid (x_centroid = 0), where both moments
-    // vanish; a CG 0.1 m aft of it makes the arm, and so the line of action, visible.
+    // The vessel's foils have their CG at the centroid (x_centroid = 0), where the centroid's
+    // moments vanish (the mid-chord, 0.038 m from it, gave 0.33 N m); a CG 0.1 m aft of the
+    // centroid makes its arm non-zero too.
     f.x_centroid += 0.1;
   }
-  State s = assemble_state(m, 1.3, m.rest_z, m.rest_theta, m.rest_phi[0], m.rest_phi[1]);
+  // Foils pitched 0.35 rad nose down from their rest angle (no spring, so any angle will do):
+  // both components of the arm, (-sin x, -cos x), are then non-zero.
+  State s = assemble_state(m, 1.3, m.rest_z, m.rest_theta, m.rest_phi[0] + 0.35, m.rest_phi[1] + 0.35);
   for (int i = 0; i < 2; ++i) {
     const FoilBody& f = m.foils[i];
     ASSERT_GT(std::abs(f.x_mid - f.x_centroid), 0.05 * f.chord);
     const int o = 3 * (i + 1);
     const double th = s.q[o + 2], c = std::cos(th), sn = std::sin(th);
     const double xm = s.q[o] + c * f.x_mid, zm = s.q[o + 1] - sn * f.x_mid;
-    // After the ramp, at the largest |dw/dt| at the mid-chord (0.01 s grid).
+    // After the ramp, at the largest |du/dt dw/dt| at the mid-chord (0.01 s grid): both
+    // components of the Froude-Krylov force are then present.
     double best = 3.0 * m.ramp_time;
+    const auto both = [&](double t) {
+      const FlowPoint q = m.wave.flow(xm, zm, t);
+      return std::abs(q.ut * q.wt);
+    };
     for (int k = 0; k < 400; ++k) {
       const double t = 3.0 * m.ramp_time + 0.01 * k;
-      if (std::abs(m.wave.flow(xm, zm, t).wt) > std::abs(m.wave.flow(xm, zm, best).wt)) best = t;
+      if (both(t) > both(best)) best = t;
     }
     s.t = best;
     const FlowPoint fl = m.wave.flow(xm, zm, s.t);
-    ASSERT_GT(std::abs(fl.wt), 0.3);
+    ASSERT_GT(std::abs(fl.wt), 0.2);
+    ASSERT_GT(std::abs(fl.ut), 0.2);
+    ASSERT_GT(std::abs(sn), 0.2);
     Vec9 qdd;
     Vec4 lambda;
     ASSERT_TRUE(evaluate(m, s, qdd, lambda));

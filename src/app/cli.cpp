@@ -129,7 +129,7 @@ void print_table(const CaseSpec& cs, const ForecastResult& r, const char* comman
   row("  friction (ITTC-57, 1+k)", s.hull_friction_mean, "N", 2);
   row("  wave making (Michell)", s.hull_wave_making_mean, "N", 2);
   row("  added resistance, waves", s.hull_added_waves_mean, "N", 2);
-  row("  Froude-Krylov surge (fwd)", s.hull_froude_krylov_mean, "N", 2);
+  row("  wave surge, FK + diffr. (fwd)", s.hull_froude_krylov_mean, "N", 2);
   // Towed, the carriage takes the difference: T_S - R_hull > 0 means the boat would speed up.
   if (towed) row("net force T_S - R_hull", s.thrust_total_mean - s.hull_resistance_mean, "N", 2);
   row("heave amplitude", s.heave_amplitude, "m", 4);

@@ -65,6 +65,13 @@ struct StripMotion {
   /// a11 = C_a11 rho V spread over the strips by sectional area). G. I. Taylor's long-wave
   /// inertia force (rho V + a11) du/dt, Morison's C_M = 1 + C_a; the hull's own -a11 du_hull/dt
   /// is in the mass matrix. (Until session 15 the diffraction part was missing: ~5 % low.)
+  /// Two simplifications, both left (review, session 15; each ~1 % of this zero-mean force or
+  /// less): du/dt is the earth-fixed derivative at the strip (as for a body in a non-uniform
+  /// stream), while the heave added-mass term takes it along the strip's path as strip theory
+  /// does (STF), which would make the diffraction part ~23 % larger at 0.83 m/s, lambda = 8 m;
+  /// and the diffraction part acts at the section centroids like the Froude-Krylov part, so it
+  /// pitches the hull (~1 N m) while a11 sits in the mass matrix at the CG, without the surge-
+  /// pitch coupling a15 that would make the relative-acceleration form hold in pitch too.
   double surge_wave_density = 1025;
 };
 

@@ -39,7 +39,7 @@ struct Outputs {
   double hull_wave_making = 0;    ///< Michell calm-water wave making
   double hull_added_waves = 0;    ///< added resistance in waves (all three terms), along -x in head seas
   double hull_froude_krylov_x = 0;  ///< the hull's surge wave force, Froude-Krylov + diffraction (rho V + a11) du/dt, N (+ fwd)
-  double hull_surge_added_mass = 0; ///< surge added-mass reaction a11 du/dt, N (+ aft; mean ~0 when steady)
+  double hull_surge_added_mass = 0; ///< surge added-mass reaction a11 d(u_hull)/dt to the hull's own acceleration, N (+ aft; mean ~0 when steady)
   double hinge_force[2][2] = {};  ///< force of the hull on each foil pair (x, z), N
   double phi[2] = {0, 0};         ///< hinge angles, rad (+ = foil nose down relative to hull)
   double alpha[2] = {0, 0};       ///< foil angle of attack at 3/4 chord, rad

@@ -194,10 +194,7 @@ FoilForce circulatory_force(double Wx, double Wz, double cx, double cz, double a
   f.lz = -qS_V * Wx;
   f.dx = qS_V * Wx;
   f.dz = qS_V * Wz;
-  if (!p.thin_airfoil) {
-    const double ca = std::cos(f.alpha);
-    f.kappa = ca * ca / (M_PI * p.span_efficiency * p.aspect_ratio);
-  }
+  if (!p.thin_airfoil) f.kappa_denominator = M_PI * p.span_efficiency * p.aspect_ratio;
   // Drag along W, lift along W rotated by -90 deg: (Wz, -Wx) / |W|.
   f.fx = qS_V * (c.cl * Wz + c.cd * Wx);
   f.fz = qS_V * (-c.cl * Wx + c.cd * Wz);

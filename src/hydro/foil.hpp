@@ -95,8 +95,11 @@ struct FoilForce {
   double separation = 1;  ///< static separation point f_s at alpha (table only), -
   double lx = 0, lz = 0;  ///< lift force per unit lift coefficient (q S e_L), N
   double dx = 0, dz = 0;  ///< drag force per unit drag coefficient (q S e_D, along W), N
-  /// Lifting-line induced-angle factor kappa = cos^2(alpha) / (pi e AR): alpha_i ~ kappa c_L.
-  double kappa = 0;
+  /// pi e AR, or 0 for thin-airfoil theory (no induced angle): the lifting-line induced-angle
+  /// factor is kappa = cos^2(alpha) / (pi e AR), alpha_i ~ kappa c_L, formed in
+  /// add_lift_increment, its only user (the shipped quasi-steady model never needs it, and the
+  /// std::cos it took here was ~2 % of a right-hand side).
+  double kappa_denominator = 0;
   double cl = 0;          ///< quasi-steady lift coefficient used in (fx, fz), -
   double speed = 0;       ///< |W|, m/s
   double moment = 0;      ///< about the quarter chord, N m, positive about +y (nose DOWN)
@@ -115,6 +118,8 @@ struct FoilForce {
   /// quasi-steady (0.15 m / 8 m at 0.5 m/s; now +4.0 N, 0.33 x: Garrick's ~0.3 at k ~ 1.6).
   void add_lift_increment(double dcl, double& fx_out, double& fz_out) const {
     const double ct = cl + dcl;
+    const double ca = std::cos(alpha);
+    const double kappa = kappa_denominator > 0.0 ? ca * ca / kappa_denominator : 0.0;
     const double dcd = ct * std::tan(kappa * ct) - cl * std::tan(kappa * cl);
     fx_out += dcl * lx + dcd * dx;
     fz_out += dcl * lz + dcd * dz;

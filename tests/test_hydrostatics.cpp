@@ -133,6 +133,17 @@ TEST(HullSurgeWaveForce, IsTaylorsInertiaForceDisplacedPlusAddedMassTimesFluidAc
   EXPECT_NEAR(o.hull_froude_krylov_x, expected, 5e-3 * std::abs(expected));
 }
 
+/// The default vessel in 0.25 m / 8 m waves with the foils' added mass and circulation and the
+/// hull resistance off: the foils feel only their weight, the undisturbed pressure and the hinge.
+Model foils_without_added_mass_or_circulation() {
+  BuildOptions bo;
+  bo.switches.foil_circulatory = false;
+  bo.switches.hull_resistance = false;
+  Model m = default_model(WaveSpec{0.25, 8.0}, bo);
+  for (FoilBody& f : m.foils) f.m33 = f.m55 = 0.0;
+  return m;
+}
+
 // Reference: the Froude-Krylov force is minus the integral of the undisturbed wave pressure
 // gradient over the body, rho V Du/Dt of the FLUID (linear waves: du/dt at the point); it does
 // not depend on how the body moves. With the foils' added mass set to zero and circulation off,
@@ -141,12 +152,7 @@ TEST(HullSurgeWaveForce, IsTaylorsInertiaForceDisplacedPlusAddedMassTimesFluidAc
 // the mid-chord from RegularWave::flow. The version it replaces took the derivative along the
 // foil's path (du/dt + v . grad u): 23 % different at 0.83 m/s.
 TEST(FoilFroudeKrylov, ForceIsTheFluidAccelerationTimesDisplacedMassWhateverTheFoilSpeed) {
-  const WaveSpec w{0.25, 8.0};
-  BuildOptions bo;
-  bo.switches.foil_circulatory = false;
-  bo.switches.hull_resistance = false;
-  Model m = default_model(w, bo);
-  for (FoilBody& f : m.foils) f.m33 = f.m55 = 0.0;
+  const Model m = foils_without_added_mass_or_circulation();
   for (int i = 0; i < 2; ++i) {
     const FoilBody& f = m.foils[i];
     State s = assemble_state(m, 1.3, m.rest_z, m.rest_theta, m.rest_phi[0], m.rest_phi[1]);
@@ -184,13 +190,8 @@ TEST(FoilFroudeKrylov, ForceIsTheFluidAccelerationTimesDisplacedMassWhateverTheF
 // about the CG with the centroid as arm. Until session 15 the Froude-Krylov part acted at the
 // mid-chord, 0.038 m from the centroid: ~0.3 N m at 0.25 m / 8 m.
 TEST(FoilFroudeKrylov, ActsAtTheCentroidLikeTheBuoyancy) {
-  const WaveSpec w{0.25, 8.0};
-  BuildOptions bo;
-  bo.switches.foil_circulatory = false;
-  bo.switches.hull_resistance = false;
-  Model m = default_model(w, bo);
+  Model m = foils_without_added_mass_or_circulation();
   for (FoilBody& f : m.foils) {
-    f.m33 = f.m55 = 0.0;
     f.stiffness = f.damping = 0.0;
     f.stop_angle = 10.0;  // rad: never reached
     // The vessel's foils have their CG at the centroid (x_centroid = 0), where the centroid's

@@ -65,13 +65,17 @@ struct StripMotion {
   /// a11 = C_a11 rho V spread over the strips by sectional area). G. I. Taylor's long-wave
   /// inertia force (rho V + a11) du/dt, Morison's C_M = 1 + C_a; the hull's own -a11 du_hull/dt
   /// is in the mass matrix. (Until session 15 the diffraction part was missing: ~5 % low.)
-  /// Two simplifications, both left (review, session 15; each ~1 % of this zero-mean force or
-  /// less): du/dt is the earth-fixed derivative at the strip (as for a body in a non-uniform
-  /// stream), while the heave added-mass term takes it along the strip's path as strip theory
-  /// does (STF), which would make the diffraction part ~23 % larger at 0.83 m/s, lambda = 8 m;
-  /// and the diffraction part acts at the section centroids like the Froude-Krylov part, so it
+  /// Two simplifications, both left for the next refit (review, session 15; each ~1 % of this
+  /// zero-mean force or less): (1) du/dt is the earth-fixed derivative at the strip, while the
+  /// heave added-mass term takes its derivative along the strip's path as strip theory does
+  /// (STF). The path form is the consistent one (the force is minus the rate of change of the
+  /// disturbance momentum a11 (u_hull - u) along the hull's path); for any wave of permanent
+  /// form, d/dx = -(dir/c) d/dt, so it is this term times 1 - u_hull dir / c = omega_e / omega in
+  /// head seas, 1.23 at 0.83 m/s and lambda = 8 m: a scalar factor on the diffraction part.
+  /// (2) The diffraction part acts at the section centroids like the Froude-Krylov part, so it
   /// pitches the hull (~1 N m) while a11 sits in the mass matrix at the CG, without the surge-
-  /// pitch coupling a15 that would make the relative-acceleration form hold in pitch too.
+  /// pitch coupling a15 ~ a11 (z_B - z_G) ~ 3 kg m that would make the relative-acceleration
+  /// form hold in pitch too.
   double surge_wave_density = 1025;
 };
 

@@ -72,6 +72,10 @@ struct StripMotion {
   /// disturbance momentum a11 (u_hull - u) along the hull's path); for any wave of permanent
   /// form, d/dx = -(dir/c) d/dt, so it is this term times 1 - u_hull dir / c = omega_e / omega in
   /// head seas, 1.23 at 0.83 m/s and lambda = 8 m: a scalar factor on the diffraction part.
+  /// Tried in session 15 (that factor on rho C_a11): six refits from nearby starts (costs
+  /// 86.8-93.7, CFD V_C 10.0-11.0 %) all had a cell flagged by the fit's consistency check
+  /// (0.15 m / 6 or 8 m changing state with the step, or a metastable window), so it was not
+  /// shipped; the shipped fit has none flagged.
   /// (2) The diffraction part acts at the section centroids like the Froude-Krylov part, so it
   /// pitches the hull (~1 N m) while a11 sits in the mass matrix at the CG, without the surge-
   /// pitch coupling a15 ~ a11 (z_B - z_G) ~ 3 kg m that would make the relative-acceleration

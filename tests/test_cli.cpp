@@ -245,6 +245,16 @@ TEST(Cli, TowedForecastIsLabelledAndReportsTheNetForceWithoutASpeedBand) {
   const nlohmann::json f = nlohmann::json::parse(wavecat("forecast --wave-height 0.25 --wavelength 8 --json --no-band").out);
   EXPECT_FALSE(f.contains("tow_speed_mps"));
   EXPECT_FALSE(f.contains("net_force_N"));
+  // simulate --json says the same of a towed run (session-15 README check: its text printed the
+  // net force, its JSON did not).
+  const std::string csv = temp_path("towed_sim.csv");
+  const Result s = wavecat("simulate --wave-height 0.25 --wavelength 8 --tow-speed 0.5 --duration 30 --json --out " + quote(csv));
+  ASSERT_EQ(s.status, 0) << s.err;
+  const nlohmann::json so = nlohmann::json::parse(s.out);
+  EXPECT_DOUBLE_EQ(so["tow_speed_mps"].get<double>(), 0.5);
+  EXPECT_NEAR(so["net_force_N"].get<double>(),
+              so["thrust_total_mean_N"].get<double>() - so["hull_resistance_mean_N"].get<double>(), 1e-9);
+  fs::remove(csv);
 }
 
 // Reference: the stops are soft (vessel.hpp stop_stiffness), so steep short waves drive a foil

@@ -218,6 +218,14 @@ void print_range(const RangeCheck& rc) {
             << (*rc.inside ? "(" + rc.note + ")" : rc.note + ": coefficients extrapolated") << "\n";
 }
 
+/// Towing-tank mode only (a sweep row has no such columns): the imposed speed and the net force
+/// T_S - R_hull the carriage takes, as `forecast` and `simulate` print them.
+void add_towed_json(nlohmann::ordered_json& j, const CaseSpec& cs, const ForecastResult& r) {
+  if (!is_towed(cs)) return;
+  j["tow_speed_mps"] = cs.build.switches.tow_speed;
+  j["net_force_N"] = r.summary.thrust_total_mean - r.summary.hull_resistance_mean;
+}
+
 int cmd_forecast(const CaseOptions& o) {
   CaseSpec cs = make_case(o, kForecastDuration);
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed [envelope] fails first
@@ -231,10 +239,7 @@ int cmd_forecast(const CaseOptions& o) {
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
     j["velocity_std_mps"] = vstd ? nlohmann::ordered_json(*vstd) : nlohmann::ordered_json(nullptr);
-    if (towed) {  // towing-tank mode only (a sweep row has no such columns)
-      j["tow_speed_mps"] = cs.build.switches.tow_speed;
-      j["net_force_N"] = r.summary.thrust_total_mean - r.summary.hull_resistance_mean;
-    }
+    add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
   } else {
@@ -312,6 +317,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   if (locked) throw WaveLocked(*locked + " (time history written to " + out_path + ")");
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
+    add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
   } else {

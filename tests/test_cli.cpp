@@ -225,6 +225,23 @@ TEST(Cli, SimulateResistancePartsAddUpToTheHullResistanceInEveryRow) {
   fs::remove(out);
 }
 
+// Reference: the session-15 README walkthrough. A misspelled required option was reported as the
+// missing one ("--wavelength is required"), never naming what the user typed; the error now names
+// the unknown option first, in one line, exit 2.
+TEST(Cli, AMisspelledRequiredOptionIsNamed) {
+  for (const std::string& typo : {"--wavelenght 8", "--wavelenght=8"}) {
+    const Result r = wavecat("forecast --wave-height 0.25 " + typo);
+    EXPECT_EQ(r.status, 2) << typo;
+    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("unknown option --wavelenght"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--wavelength is required"), std::string::npos) << r.err;
+  }
+  // A genuinely missing option is still just that.
+  const Result m = wavecat("forecast --wave-height 0.25");
+  EXPECT_EQ(m.status, 2);
+  EXPECT_EQ(m.err.find("unknown option"), std::string::npos) << m.err;
+}
+
 // Reference: towing-tank mode (--tow-speed) imposes the speed, so the output says so, reports the
 // net force the carriage takes (T_S - R_hull) and no +-1 sigma band on a speed nobody predicted.
 TEST(Cli, TowedForecastIsLabelledAndReportsTheNetForceWithoutASpeedBand) {
@@ -812,6 +829,14 @@ TEST(Cli, OutputsReplaceOnlyFilesWavecatWrote) {
   EXPECT_EQ(read_file(csv), foreign);
   EXPECT_EQ(read_file(toml), foreign);
   EXPECT_FALSE(fs::exists(d / "c.toml"));
+  // A binary's first "line" holds NUL bytes, which cut the message short before its advice
+  // (session-15 README walkthrough, `--out build/wavecat`): the whole line must still come out.
+  const std::string bin = (d / "program").string();
+  { std::ofstream(bin, std::ios::binary) << std::string("\x7F" "ELF\x02\x01\0\0\0\0 more", 14) << "\n"; }
+  const Result rb = wavecat("simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(bin));
+  EXPECT_EQ(rb.status, 1);
+  EXPECT_EQ(lines_of(rb.err).size(), 1u) << rb.err;
+  EXPECT_NE(rb.err.find("remove it or choose another name"), std::string::npos) << rb.err;
   // A file being written by another process under its output lock (a running sweep) is left
   // alone by a whole-file writer too (simulate replaced a running sweep's rows).
   const std::string locked = (d / "sweep.csv").string();

@@ -1,4 +1,5 @@
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
@@ -492,6 +493,22 @@ int run_cli(int argc, char** argv) {
             "(wavecat --help)";
       if (argc > 1) msg += "; got '" + std::string(argv[1]) + "'";
     }
+    // CLI11 checks the required options before the unknown ones, so a misspelled required
+    // option (`--wavelenght 8`) was reported as "--wavelength is required" without naming the
+    // typo: name the first option the command does not know, which is the likelier mistake.
+    if (msg.find("is required") != std::string::npos)
+      for (const CLI::App* sub : subs) {
+        if (!*sub) continue;
+        for (int i = 2; i < argc; ++i) {
+          std::string a = argv[i];
+          if (a.size() < 2 || a[0] != '-' || a == "--") continue;
+          if (a.size() > 2 && a[1] != '-' && std::isdigit(static_cast<unsigned char>(a[1]))) continue;  // -1
+          const std::string name = a.substr(0, a.find('='));
+          if (sub->get_option_no_throw(name) || name == "-h" || name == "--help") continue;
+          msg = "unknown option " + name + " (wavecat " + sub->get_name() + " --help lists the options); " + msg;
+          break;
+        }
+      }
     std::cerr << "wavecat: error: " << printable(msg) << "\n";
     return 2;
   }

@@ -347,9 +347,19 @@ OutputTarget resolve_output(const std::string& path, const std::string& option, 
   // file, the calibration declaration, a source file or the program itself were overwritten
   // without a word (session-13 audit).
   std::string first;
-  if (only_wavecat_outputs && !replacing_permitted(t.path) && !written_by_wavecat(t.path, first))
-    throw std::runtime_error(where(path, option) + ": exists and is not a wavecat output (its first line is \"" + first +
+  if (only_wavecat_outputs && !replacing_permitted(t.path) && !written_by_wavecat(t.path, first)) {
+    // Quoted as the user would see it in an editor: a binary's "first line" holds NUL bytes,
+    // which cut the exception's message short (the advice after it was lost), so control bytes
+    // are shown as '?' and a long line is cut at 60 bytes.
+    std::string shown;
+    for (char c : first.substr(0, 60)) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      shown += u < 0x20 || u == 0x7F ? '?' : c;
+    }
+    if (first.size() > 60) shown += "...";
+    throw std::runtime_error(where(path, option) + ": exists and is not a wavecat output (its first line is \"" + shown +
                              "\"); wavecat replaces only files it wrote: remove it or choose another name");
+  }
   require_not_locked_elsewhere(t.path, where(path, option));
   require_writable_directory(t.path, where(path, option));
   t.exists = true;

@@ -1,7 +1,6 @@
 // `wavecat calibrate` and `wavecat validate`: command-line glue around src/calibration/*, plus
 // the +-1 sigma speed band of `wavecat forecast` (forecast_velocity_std). Registered in cli.cpp's
 // run_cli with one call each.
-#include <atomic>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -175,8 +174,8 @@ int run_calibrate(const CalibrateOptions& o) {
     std::printf("  %-16s mean abs error %6.1f %%, max %6.1f %% (%d points%s)\n", d.c_str(),
                 n ? 100 * s / n : 0.0, 100 * mx, n, used ? "" : ", not fitted");
   }
-  int meta = 0, step = 0;
-  for (const auto& c : consistency) { meta += c.metastable; step += c.step_sensitive; }
+  const FitConsistencyCounts flags = count_flags(consistency);
+  const int meta = flags.metastable, step = flags.step_sensitive;
   std::printf("  consistency: %d metastable, %d step-sensitive of %zu CFD cells (REPORT.md)\n", meta, step,
               consistency.size());
   if (meta + step > 0)

@@ -495,19 +495,17 @@ int run_cli(int argc, char** argv) {
     }
     // CLI11 checks the required options before the unknown ones, so a misspelled required
     // option (`--wavelenght 8`) was reported as "--wavelength is required" without naming the
-    // typo: name the first option the command does not know, which is the likelier mistake.
+    // typo: name the first argument the parse left over (CLI11's remaining()), the likelier
+    // mistake.
     if (msg.find("is required") != std::string::npos)
       for (const CLI::App* sub : subs) {
         if (!*sub) continue;
-        for (int i = 2; i < argc; ++i) {
-          std::string a = argv[i];
-          if (a.size() < 2 || a[0] != '-' || a == "--") continue;
-          if (a.size() > 2 && a[1] != '-' && std::isdigit(static_cast<unsigned char>(a[1]))) continue;  // -1
-          const std::string name = a.substr(0, a.find('='));
-          if (sub->get_option_no_throw(name) || name == "-h" || name == "--help") continue;
-          msg = "unknown option " + name + " (wavecat " + sub->get_name() + " --help lists the options); " + msg;
-          break;
-        }
+        for (const std::string& a : app.remaining(true))
+          if (a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1]))) {
+            msg = "unknown option " + a.substr(0, a.find('=')) + " (wavecat " + sub->get_name() +
+                  " --help lists the options); " + msg;
+            break;
+          }
       }
     std::cerr << "wavecat: error: " << printable(msg) << "\n";
     return 2;

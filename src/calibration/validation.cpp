@@ -134,10 +134,18 @@ std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficien
   return rows;
 }
 
+FitConsistencyCounts count_flags(const std::vector<FitConsistencyRow>& rows) {
+  FitConsistencyCounts n;
+  for (const auto& r : rows) {
+    n.metastable += r.metastable;
+    n.step_sensitive += r.step_sensitive;
+  }
+  return n;
+}
+
 std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows, double dt) {
   std::string s = "## Consistency of the fit\n\n";
-  int meta = 0, step = 0;
-  for (const auto& r : rows) { meta += r.metastable; step += r.step_sensitive; }
+  const FitConsistencyCounts n = count_flags(rows);
   char b[1024];
   std::snprintf(b, sizeof b,
                 "Does the fitted set describe the states `forecast` reports? At every CFD V_C cell: the fixed-window V_C "
@@ -145,7 +153,8 @@ std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows,
                 "metastable (forecast and window differ by more than %.1f %%: the window fitted a plateau the boat "
                 "leaves) and step-sensitive (dt and dt/2 differ by more than %.0f %%: the step picks the state). "
                 "**%d metastable, %d step-sensitive of %zu cells.**\n\n",
-                dt, 100 * kMetastableTolerance, 100 * kStepSensitiveTolerance, meta, step, rows.size());
+                dt, 100 * kMetastableTolerance, 100 * kStepSensitiveTolerance, n.metastable, n.step_sensitive,
+                rows.size());
   s += b;
   s += "| H (m) | lambda (m) | window (m/s) | forecast (m/s) | forecast at dt/2 (m/s) | flag |\n|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {

@@ -133,6 +133,12 @@ std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficien
                                                const std::vector<std::pair<double, double>>& cells,
                                                const std::vector<double>& window,
                                                const EvalOptions& eval, int threads);
+/// How many of the rows are flagged metastable and step-sensitive (the summary line of both the
+/// report section and calibrate's warning).
+struct FitConsistencyCounts {
+  int metastable = 0, step_sensitive = 0;
+};
+FitConsistencyCounts count_flags(const std::vector<FitConsistencyRow>& rows);
 /// The Markdown section calibrate appends to REPORT.md for these rows.
 std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows, double dt);
 

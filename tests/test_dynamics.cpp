@@ -212,6 +212,44 @@ TEST(CalmWaterEnergy, ConservativeModelKeepsTotalEnergy) {
   EXPECT_LT(r.drift, 1e-5 * E_osc);
 }
 
+// Reference: Salvesen, Tuck & Faltinsen (1970). The forward-speed terms of strip theory that come
+// from the added mass, B35 = +U A33 in heave and B53 = -U A33 in pitch, are antisymmetric: a
+// gyroscopic coupling, which does no work over any motion. So the conservative boat of the test
+// above (with the ideal foils of IdealFoilEnergy, which turn oscillation into speed without loss),
+// moving at 1 m/s with coef.hull_forward_speed_terms = 1, must keep its energy as well as it does
+// without them, up to the Munk moment U^2 A33 theta, whose potential (-U^2 A33 theta^2 / 2,
+// a few hundredths of a joule at 0.01 rad) the calm-water energy leaves out. Measured: max
+// |E - E0| = 0.019 J of 11.7 J over 30 s (0.005 J with the terms off); with only the pitch half
+// (the heave half's rate term -a33 U theta' patched out by hand) 0.149 J, with only the heave
+// half 0.236 J. Tolerance 0.5 % (0.059 J), between.
+TEST(CalmWaterEnergy, ForwardSpeedTermsOfStripTheoryDoNoWork) {
+  Vessel v;
+  Coefficients c;
+  load_parameter_file(default_vessel_path(), false, v, c);
+  c.hull_radiation_damping = 0.0;
+  c.hull_viscous_heave = 0.0;
+  c.hull_forward_speed_terms = 1.0;
+  c.foil_added_mass = 1.0;      // the ideal foils of IdealFoilEnergy below, which conserve
+  c.foil_force_midchord = 1.0;  // energy under way (without circulation the foils do not)
+  v.foil[0].damping = v.foil[1].damping = 0.0;
+  BuildOptions bo;
+  bo.switches.hull_resistance = false;
+  Model m = build_model(v, c, WaveSpec{}, bo);
+  for (FoilBody& f : m.foils) f.polar.thin_airfoil = true;
+  const double E_rest = calm_water_energy(m, rest_state(m));
+  State s0 = assemble_state(m, 0.0, m.rest_z + 0.03, m.rest_theta + 0.01, m.rest_phi[0] + 0.1,
+                            m.rest_phi[1] - 0.05);
+  const double E_osc = calm_water_energy(m, s0) - E_rest;  // before the forward speed is added
+  for (int b = 0; b < 3; ++b) s0.qd[3 * b] = 1.0;
+  ASSERT_GT(E_osc, 1.0);
+  const EnergyRun r = energy_run(m, s0);
+  std::cout << "[measured] forward-speed terms at 1 m/s, conservative boat: oscillation energy "
+            << E_osc << " J, max |E - E0| = " << r.drift << " J over 30 s, surge 1 -> " << r.u_end << " m/s\n";
+  ASSERT_LT(r.phi_max, m.foils[0].stop_angle);
+  EXPECT_GT(r.u_end, 1.0);  // under way throughout: the terms were exercised
+  EXPECT_LT(r.drift, 0.005 * E_osc);
+}
+
 // Reference: Garrick (1936) / Theodorsen with C(k) = 1. Quasi-steady thin-airfoil lift
 // (cl = 2 pi alpha, no drag, no finite span) plus 2-D added mass (foil_added_mass = 1) is
 // Theodorsen's theory with the lift deficiency C(k) = 1, which leaves no energy in a wake: the

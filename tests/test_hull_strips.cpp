@@ -77,6 +77,8 @@ TEST(StripSweep, EqualsSweepTwoDepthsToRoundOffIncludingClampedPoints) {
 
 TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
   SectionShape sec;  // Wigley section, B 0.5 m, T 0.3 m, D 0.65 m
+  // Both without and with the forward-speed terms of strip theory (StripMotion::forward_speed).
+  for (double fs : {0.0, 1.0})
   for (int n : {3, 24, 61}) {
     StripArrays s;
     StripFlow f;
@@ -99,6 +101,7 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       f.wx[i] = 0.2 * std::sin(0.7 * i);
       f.wz[i] = -0.2 * std::cos(0.4 * i);
       f.ut_rest[i] = 0.5 * std::sin(0.9 * i + 0.3);
+      s.h_rest[i] = 0.3 + 0.01 * std::cos(0.5 * i);
     }
     f.p_dyn[1] = std::nan("");  // a diverging state: NaN must come out on both paths
     StripMotion m;
@@ -113,6 +116,8 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
                           (3.4 * 3.4 * 3.4);
     m.viscous_heave = 0.55;
     m.surge_wave_density = 1025.0 * 1.05;  // Froude-Krylov + diffraction, C_a11 = 0.05
+    m.forward_speed = fs * m.u;
+    m.tan_theta = std::tan(0.05);
     StripForces a, b;
     strip_forces(sec, s, f, m, a);
     strip_forces_reference(sec, s, f, m, b);
@@ -136,9 +141,12 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       const double rho = m.rho, g = m.g;
       const double h = f.p_dyn[i] / (rho * g) - (pk.p[1] - s.kb);
       double Fz = rho * g * section_area(sec, s.w[i], h) * s.dx[i];
-      const double wr = pk.v[1] - f.w[i];
+      // Forward-speed terms (Salvesen-Tuck-Faltinsen): the earth-fixed slab sees the trimmed
+      // hull's surface rise at U tan(theta), and d/dt of that along the strip is U theta' sec^2.
+      const double U = m.forward_speed, slab = U * std::tan(0.05);
+      const double wr = pk.v[1] - f.w[i] + slab;
       const double Du_z = f.wt[i] + pk.v[0] * f.wx[i] + pk.v[1] * f.wz[i];
-      Fz += s.a33dx[i] * (Du_z - pk.a_vp[1]);
+      Fz += s.a33dx[i] * (Du_z - pk.a_vp[1] - U * m.theta_dot / (std::cos(0.05) * std::cos(0.05)));
       const double A = std::sin(std::min(0.5 * M_PI, m.omega_sq * s.bwl0[i] / (2.0 * g)));
       const double b33 = m.damping_prefactor * A * A * s.dx[i];
       Fz -= b33 * wr + 0.5 * rho * m.viscous_heave * s.bwl0[i] * std::abs(wr) * wr * s.dx[i];
@@ -147,7 +155,10 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       const double tol = 1e-12 * (1.0 + std::abs(Fz));
       EXPECT_NEAR(a.fz[i], gf[1], tol) << i;
       EXPECT_NEAR(a.fx[i], gf[0], 1e-12 * (1.0 + std::abs(Fx))) << i;
-      EXPECT_NEAR(a.moment[i], gf[2], tol) << i;
+      // ... and U d/dx of the sectional momentum, integrated by parts against the pitch arm: a
+      // pure pitch moment U (a33 w_r + b33 s_r), s_r = h_rest - h.
+      const double M_fs = U * (s.a33dx[i] * wr + b33 * (s.h_rest[i] - h));
+      EXPECT_NEAR(a.moment[i], gf[2] + M_fs, tol + 1e-12 * std::abs(M_fs)) << i;
       EXPECT_NEAR(a.dz_dtheta[i], pk.dp_dtheta[1], 1e-14) << i;
       EXPECT_NEAR(a.b33_wr2[i], b33 * wr * wr, 1e-12 * (1.0 + b33 * wr * wr)) << i;
       if (h < 0.0) ++dry;

@@ -30,6 +30,8 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
   const double inv_rho_g = 1.0 / rho_g, w2_2g = m.omega_sq / (2.0 * g);
   const double visc = 0.5 * rho * m.viscous_heave;
   const double kb = s.kb;  // a local: the stores to out.* could otherwise alias it
+  const double U_fs = m.forward_speed, slab_w = U_fs * m.tan_theta;
+  const double slab_rate = U_fs * thd * (1.0 + m.tan_theta * m.tan_theta);
   for (int i = 0; i < s.n; ++i) {
     const double rx = s.rx[i], rzc = s.rz[i] + kb;
     // Section centroid r = (rx, rz + kb), where the strip's forces act: R r = (Rr_x, Rr_z) and
@@ -52,10 +54,12 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     // relative velocity. The path derivative is strip theory's: the diffraction force of a
     // section moving with the hull is d/dt along it of a33 w, i.e. a33 omega_0 omega_e times the
     // wave amplitude (Salvesen, Tuck & Faltinsen 1970), not the earth-fixed dw/dt (a33 omega_0^2).
-    const double wr = vz - f.w[i];
+    // Forward-speed terms (StripMotion::forward_speed): the slab's relative velocity U tan(theta)
+    // and its rate, both exactly 0 when switched off.
+    const double wr = vz - f.w[i] + slab_w;
     const double Du_z = f.wt[i] + vx * f.wx[i] + vz * f.wz[i];
     const double a33 = s.a33dx[i];
-    Fz += a33 * (Du_z - a_vp_z);
+    Fz += a33 * (Du_z - a_vp_z - slab_rate);
     // 2-D radiation damping b33 = rho g^2 A^2 / omega^3, A = 2 sin(omega^2 b/2g) exp(-omega^2 T/g)
     // (the exponential and 1/omega^3 are in the prefactor).
     const double sn = sin_quadrant(std::min(0.5 * M_PI, w2_2g * s.bwl0[i]));
@@ -69,7 +73,7 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     const double Fx = m.surge_wave_density * s.area0[i] * s.dx[i] * f.ut_rest[i];
     out.fx[i] = Fx;
     out.fz[i] = Fz;
-    out.moment[i] = dpx * Fx + dpz * Fz;
+    out.moment[i] = dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * (s.h_rest[i] - h));
     out.dz_dtheta[i] = dpz;
   }
 }
@@ -103,6 +107,8 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
   const double visc = 0.5 * rho * m.viscous_heave;
   const v4d zero = splat(0.0);
   const double kb = s.kb;  // as in strip_loop
+  const double U_fs = m.forward_speed, slab_w = U_fs * m.tan_theta;
+  const double slab_rate = U_fs * m.theta_dot * (1.0 + m.tan_theta * m.tan_theta);
   for (int i = 0; i < s.n; i += kLanes) {
     const v4d rx = load(s.rx + i), rzc = load(s.rz + i) + kb, w = load(s.w + i), dx = load(s.dx + i);
     const v4d bwl0 = load(s.bwl0 + i);
@@ -122,10 +128,10 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d G = select(hcl <= T, G_below, G_above);
     const v4d area = select((h <= 0.0) | (w <= 0.0), zero, sec.beam * w * G);
     v4d Fz = rho_g * area * dx;
-    const v4d wr = vz - load(f.w + i);
+    const v4d wr = vz - load(f.w + i) + slab_w;
     const v4d Du_z = load(f.wt + i) + vx * load(f.wx + i) + vz * load(f.wz + i);
     const v4d a33 = load(s.a33dx + i);
-    Fz += a33 * (Du_z - a_vp_z);
+    Fz += a33 * (Du_z - a_vp_z - slab_rate);
     const v4d arg = w2_2g * bwl0;
     const v4d sn = sin_quadrant4(select(arg < 0.5 * M_PI, arg, splat(0.5 * M_PI)));
     const v4d b33 = m.damping_prefactor * sn * sn * dx;
@@ -136,7 +142,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d Fx = m.surge_wave_density * load(s.area0 + i) * dx * load(f.ut_rest + i);
     store(out.fx + i, Fx);
     store(out.fz + i, Fz);
-    store(out.moment + i, dpx * Fx + dpz * Fz);
+    store(out.moment + i, dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * (load(s.h_rest + i) - h)));
     store(out.dz_dtheta + i, dpz);
   }
 }

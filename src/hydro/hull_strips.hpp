@@ -28,6 +28,9 @@ struct StripArrays {
   alignas(64) double a33dx[kMaxStrips] = {}; ///< heave added mass of the strip, kg
   alignas(64) double area0[kMaxStrips] = {}; ///< still-water sectional area, m^2
   alignas(64) double bwl0[kMaxStrips] = {};  ///< still-water waterline breadth, m
+  /// Immersion h of the strip at the model's rest state (static equilibrium), m: the zero of
+  /// the relative displacement s_r = h_rest - h of the forward-speed terms (StripMotion::forward_speed).
+  alignas(64) double h_rest[kMaxStrips] = {};
   /// Height above the keel of the still-water section's centroid, m (section_centroid_height:
   /// the same for every strip). The strip's forces act there, not at the keel point: its
   /// buoyancy acts at the centre of buoyancy, so the hull's pitch stiffness is W (BM_L + KB - KG),
@@ -81,6 +84,26 @@ struct StripMotion {
   /// pitch coupling a15 ~ a11 (z_B - z_G) ~ 3 kg m that would make the relative-acceleration
   /// form hold in pitch too.
   double surge_wave_density = 1025;
+  /// Forward-speed terms of strip theory, m/s: coef.hull_forward_speed_terms times the surge
+  /// speed U (0 = off; every term below is then an exact +0 or -0 and the forces are those of
+  /// sessions 1-16 bit for bit). Salvesen, Tuck & Faltinsen (1970) take the force on a section
+  /// as the rate of change of the momentum of the earth-fixed slab of water the hull passes
+  /// through: -(d/dt - U d/dx)[a33 w_r + b33 s_r], with d/dt following the strip (as the terms
+  /// above do). Two consequences, per strip:
+  /// (1) the slab sees the hull's surface rise at U tan(theta) when the hull is trimmed bow
+  ///     down, so w_r gains U tan(theta) (radiation and viscous damping, Gerritsma-Beukelman) and
+  ///     the added-mass force -a33 d/dt of it, taken as -a33 U theta' (1 + tan^2 theta) (the
+  ///     U' tan(theta) part, ~7 % of it, would put an asymmetric surge-heave term into the mass
+  ///     matrix and is left out): STF's B35 = +U A33 and A35 = -U B33 / omega_e^2;
+  /// (2) U d/dx integrated by parts against the pitch arm -x gives the pure generalized pitch
+  ///     moment U (a33 w_r + b33 s_r) per strip, s_r = h_rest - h the relative displacement
+  ///     (heave sums U [a33 w_r + b33 s_r] over the ends, zero where the breadth vanishes):
+  ///     STF's B53 = -U A33, A53 = U B33 / omega_e^2, plus their Munk moment U^2 A33 theta.
+  /// The pair in (1) and (2) from a33 is antisymmetric, so it does no work over a motion (a
+  /// gyroscopic coupling); STF's U^2 B33 / omega_e^2 pitch damping, which in the time domain needs the
+  /// time integral of U tan(theta), is left out.
+  double forward_speed = 0.0;
+  double tan_theta = 0.0;  ///< tan of the hull pitch, with forward_speed (the slab term)
 };
 
 /// Per-strip results.

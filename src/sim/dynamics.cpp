@@ -107,6 +107,8 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   sm.damping_prefactor = damp_pre;
   sm.viscous_heave = cf.hull_viscous_heave;
   sm.surge_wave_density = rho * (1.0 + cf.hull_surge_added_mass);
+  sm.forward_speed = cf.hull_forward_speed_terms * u;  // 0: off (hydro/hull_strips.hpp)
+  sm.tan_theta = Rh.s / Rh.c;
   StripForces sf;
   strip_forces(m.section, m.strips, flow, sm, sf);
   double fhx = fh[0], fhz = fh[1], fht = fh[2];

@@ -244,6 +244,13 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
   // mean contour depth T/(n+1) above the keel: 2T/3 below the waterline instead of 3T/8, which
   // left the surge force 7 % low at lambda = 8 m).
   m.fk_sampling_z0 = m.rest_z + R0.apply(r0)[1] + m.strips.kb;
+  // Each strip's immersion at rest (the centroid's, as hull_strips.cpp measures it): the zero of
+  // the forward-speed terms' relative displacement. The equilibrium solve above ran in still
+  // water at rest, where those terms are zero whatever h_rest holds.
+  for (int i = 0; i < m.strips.n; ++i) {
+    const double Rr_z = R0.apply(Vec2(m.strips.rx[i], m.strips.rz[i] + m.strips.kb))[1];
+    m.strips.h_rest[i] = -(m.rest_z + Rr_z - m.strips.kb);
+  }
   m.fk_sampling_dz = R0.apply(r1 - r0)[1];
   m.fk_sampling_exp[0] = std::exp(m.wave.wavenumber() * m.fk_sampling_z0);
   m.fk_sampling_exp[1] = std::exp(m.wave.wavenumber() * m.fk_sampling_dz);

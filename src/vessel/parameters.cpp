@@ -87,6 +87,8 @@ std::vector<ParamInfo> build_table() {
   t.back().later_switch = true;
   coef("foil_force_attached_only", 0.0, 1.0, "experimental: turn only the attached part of the foil force to the mid-chord flow (weight of the static separation point; 0 = off)", [](Coefficients& c) -> double& { return c.foil_force_attached_only; });
   t.back().later_switch = true;
+  coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, 1 = on)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });
+  t.back().later_switch = true;
   return t;
 }
 

@@ -70,6 +70,7 @@ const std::vector<Variant>& model_variants() {
       {"spanwise stall spread 5 deg (low-AR stall)", [](Coefficients& c) { c.foil_stall_spread = 5.0 * M_PI / 180.0; }},
       {"tandem wake (bow wake at the stern foils)", [](Coefficients& c) { c.foil_tandem_wake = 1.0; }},
       {"lift/drag on the 3/4-chord flow (<= s15)", [](Coefficients& c) { c.foil_force_midchord = 0.0; }},
+      {"hull forward-speed terms (STF)", [](Coefficients& c) { c.hull_forward_speed_terms = 1.0; }},
       {"no empirical added resistance", [](Coefficients& c) { c.added_resistance_empirical = 0.0; }},
       {"no Gerritsma-Beukelman added resistance", [](Coefficients& c) { c.added_resistance_motion = 0.0; }},
       {"no Michell wave making", [](Coefficients& c) { c.wave_making = 0.0; }},

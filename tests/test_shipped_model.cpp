@@ -7,7 +7,8 @@
 // tolerance and the calibration refitted at that step; re-measured in session 14 after the hull
 // and foil physics fixes and their refit, in session 15 after the surge diffraction force and
 // its refit, and in session 16 after the foils' force direction was corrected and the
-// vortex-lift start-up model went into the fit; calibration/REPORT.md lists the same cells).
+// vortex-lift start-up model went into the fit, and in session 17 after the Michell table's
+// finer speed grid and the refit; calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
 #include "support/shipped_case.hpp"
@@ -22,10 +23,10 @@ using wavecat_test::shipped_case;
 // (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
 TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
-      {0.25, 8.0, 0.7049703899, 40.4139},
-      {0.20, 6.0, 0.6157107747, 35.7943},
-      {0.30, 12.0, 0.4682112654, 20.0293},
-      {0.15, 10.0, 0.2354463755, 4.93381},
+      {0.25, 8.0, 0.7046973590, 40.4057},
+      {0.20, 6.0, 0.6154098537, 35.7688},
+      {0.30, 12.0, 0.4685915620, 20.0451},
+      {0.15, 10.0, 0.2355002891, 4.93389},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

@@ -80,13 +80,14 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   EXPECT_EQ(all, pass);
   // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 16 after
   // the foils' force direction was corrected and the vortex lift went into the fit, fit and runs
-  // at the 0.025 s step: CFD V_C 10.3 %, tank V_C 3.0 %, T_S 45.9 %, R_hull 33.7 %; session 15:
+  // at the 0.025 s step: CFD V_C 10.3 %, tank V_C 3.0 %, T_S 45.9 %, R_hull 33.7 %; the same to
+  // 0.02 points after session 17's Michell-grid refit; session 15:
   // 11.1 / 11.9 / 50.9 / 30.0 %; session 14: 10.5 / 11.2 / 50.3 / 30.2 %; sessions 10-13:
   // 10.7 / 11.7 / 49.4 / 30.7 %):
   // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
-      {"cfd_velocity", 0.1032}, {"tank_velocity", 0.0301}, {"cfd_thrust", 0.4594}, {"cfd_resistance", 0.3375}};
+      {"cfd_velocity", 0.1033}, {"tank_velocity", 0.0299}, {"cfd_thrust", 0.4593}, {"cfd_resistance", 0.3375}};
   for (const auto& f : fit)
     EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.

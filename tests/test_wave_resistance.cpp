@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include <vector>
 
@@ -111,10 +112,33 @@ TEST(MichellWaveResistance, BatchedTableEqualsTheOneAngleAtATimeSumsOnBothPaths)
     const double Tk = avx2 ? T : T * (1.0 + 1e-12);
     const auto table = wavecat::michell_table(L, B, Tk, p, 2.0, S, g);
     wavecat::simd::enable_avx2(true);
-    ASSERT_GE(table->cw.size(), 50u);
-    for (int iu : {0, 1, 7, 20, 49, static_cast<int>(table->cw.size()) - 1}) {
-      const double U = table->u0 + iu * table->du;
+    ASSERT_EQ(static_cast<int>(table->cw.size()), wavecat::WaveResistanceTable::size());
+    for (int iu : {0, 1, 7, 69, 70, 71, 150, 151, static_cast<int>(table->cw.size()) - 1}) {
+      const double U = wavecat::WaveResistanceTable::speed(iu);
       EXPECT_EQ(table->cw[iu], cw_unbatched(U, L, B, Tk, p, S, g)) << "avx2 " << avx2 << " U " << U;
     }
   }
+}
+
+// Reference: the direct Michell integral (cw_unbatched above) between the grid speeds. The
+// interference humps of the paper's 4 m demihull (B 0.5 m, T 0.3 m, waterline exponent 1.33)
+// are ~0.05-0.3 m/s apart at 0.8-1.5 m/s; on the 0.1 m/s grid of sessions 1-16 linear
+// interpolation missed them by up to 0.64 N per demihull at 1.15 m/s (1.3 N for the pair at
+// 1.35 m/s), 40-50 % of R_W there. The segmented grid must follow the integral to 0.05 N plus
+// 1 % of R_W from 0.5 to 3 m/s (measured: 0.04 N at most below 2.2 m/s, where R_W is a few
+// newtons; 0.07 N of ~60 N on the broad last hump, on the 0.05 m/s segment; a 0.1 m/s last
+// segment starting at 2.2 m/s failed it there, 0.2 N of 13 N).
+TEST(MichellWaveResistance, InterpolationFollowsTheHumpsBetweenGridSpeeds) {
+  const double L = 4.0, B = 0.5, T = 0.3, p = 1.33, S = 1.9, g = 9.81, rho = 1025.0;
+  const auto table = wavecat::michell_table(L, B, T, p, 2.0, S, g);
+  double worst = 0.0, at = 0.0, worst_slow = 0.0;
+  for (double U = 0.5; U <= 3.0; U += 0.00731) {  // off the grid, through every segment
+    const double direct = 0.5 * rho * U * U * S * cw_unbatched(U, L, B, T, p, S, g);
+    const double e = std::abs(table->resistance(U, rho) - direct);
+    EXPECT_LT(e, 0.05 + 0.01 * direct) << "U " << U << " m/s, R_W " << direct << " N";
+    if (e > worst) worst = e, at = U;
+    if (U < 2.2) worst_slow = std::max(worst_slow, e);
+  }
+  std::cout << "[measured] Michell table vs direct integral: worst " << worst << " N at " << at
+            << " m/s, below 2.2 m/s " << worst_slow << " N\n";
 }

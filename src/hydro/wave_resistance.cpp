@@ -22,14 +22,34 @@ double WaveResistanceTable::resistance(double u, double rho) const {
     const double r = a / u0;
     c = cw.front() * r * r * r * r;
   } else {
-    // Beyond the table (6 m/s) C_W is held at its last value; the clamp also keeps the integer
+    // The segment holding a (kWaveResistanceGrid), then linear interpolation within it. Beyond
+    // the table (6 m/s) C_W is held at its last value; the clamp also keeps the integer
     // conversion defined for any finite speed.
-    const double x = std::min((a - u0) / du, static_cast<double>(cw.size() - 1));
-    const int i = std::min(static_cast<int>(x), static_cast<int>(cw.size()) - 2);
+    int off = 0, sg = 0;
+    while (sg < 2 && a >= kWaveResistanceGrid[sg + 1].u_start) off += kWaveResistanceGrid[sg++].intervals;
+    const SpeedGridSegment& seg = kWaveResistanceGrid[sg];
+    const double x = std::min((a - seg.u_start) / seg.du, static_cast<double>(seg.intervals));
+    const int i = std::min(static_cast<int>(x), seg.intervals - 1);
     const double f = std::min(1.0, x - i);
-    c = cw[i] + f * (cw[i + 1] - cw[i]);
+    c = cw[off + i] + f * (cw[off + i + 1] - cw[off + i]);
   }
   return 0.5 * rho * u * a * wetted_surface * c;
+}
+
+int WaveResistanceTable::size() {
+  int n = 1;
+  for (const SpeedGridSegment& g : kWaveResistanceGrid) n += g.intervals;
+  return n;
+}
+
+double WaveResistanceTable::speed(int i) {
+  // Node j of a segment is u_start + j du; its last node is the next segment's first (so the
+  // same speed whichever segment a lookup lands in), and the table ends at 6 m/s.
+  for (const SpeedGridSegment& g : kWaveResistanceGrid) {
+    if (i < g.intervals) return g.u_start + i * g.du;
+    i -= g.intervals;
+  }
+  return 6.0;
 }
 
 namespace {
@@ -99,8 +119,7 @@ __attribute__((target("avx2"))) void filon_avx2(const double* slope, int nx, con
 WaveResistanceTable build(double L, double B, double T, double p, double n, double S, double g) {
   WaveResistanceTable t;
   t.wetted_surface = S;
-  const double umax = 6.0;
-  const int nu = static_cast<int>(std::round((umax - t.u0) / t.du)) + 1;
+  const int nu = WaveResistanceTable::size();
   t.cw.resize(nu);
   constexpr double rho = 1.0;  // C_W is independent of density
   constexpr int kNx = 200;
@@ -121,7 +140,7 @@ WaveResistanceTable build(double L, double B, double T, double p, double n, doub
   for (int i = 0; i <= kNt; ++i) lam[i] = std::cosh(i == kNt ? tmax : 0.0 + i * ht);
   std::vector<double> f(kNt + 1);
   for (int iu = 0; iu < nu; ++iu) {
-    const double U = t.u0 + iu * t.du, k0 = g / (U * U);
+    const double U = WaveResistanceTable::speed(iu), k0 = g / (U * U);
     // X = 2 int_0^{L/2} w'(x) sin(k x) dx with w'(x) = -(2p/L)(2x/L)^(p-1) (odd in x),
     // k = k0 lam: Filon's method (w' piecewise linear, the oscillation integrated exactly),
     // so the cost does not grow with k; sin/cos at the nodes by rotation recurrence. The

@@ -259,7 +259,7 @@ TEST(CalmWaterEnergy, ForwardSpeedTermsOfStripTheoryDoNoWork) {
 // Started at 1 m/s with 3 cm of heave and the foils deflected, 30 s at dt = 0.01 s: measured
 // |E - E0| = 0.005 J, 0.04 % of the 11.7 J oscillation energy (what is left is of higher order
 // in the angles and RK4's truncation), with the force direction of coef.foil_force_midchord = 1.
-// With the lift perpendicular to the 3/4-chord flow (0, the built-in default, the model of
+// With the lift perpendicular to the 3/4-chord flow (0, the built-in default up to session 16, the model of
 // sessions 1-15) the chordwise force exceeds Garrick's leading-edge suction by m33 theta' Q, and
 // the same run gains 1.43 J, 12 %, from nothing (asserted too); the tolerance, 1 %, lies between.
 TEST(IdealFoilEnergy, MidChordForceDirectionTurnsOscillationEnergyIntoSpeedWithoutGain) {
@@ -287,7 +287,7 @@ TEST(IdealFoilEnergy, MidChordForceDirectionTurnsOscillationEnergyIntoSpeedWitho
   ASSERT_LT(r.phi_max, m.foils[0].stop_angle);  // stops never engaged
   EXPECT_GT(r.u_end, 1.0);  // the oscillation's energy went into speed
   EXPECT_LT(r.drift, 0.01 * E_osc);
-  // The built-in default direction (3/4-chord flow) on the same ideal boat: energy from nothing.
+  // The 3/4-chord direction (the built-in default up to session 16) on the same ideal boat: energy from nothing.
   m.coef.foil_force_midchord = 0.0;
   const EnergyRun old_direction = energy_run(m, s0);
   std::cout << "[measured] the same with the 3/4-chord force direction: max |E - E0| = " << old_direction.drift << " J\n";
@@ -343,18 +343,21 @@ TEST(ForecastDeterminism, IdenticalRunsGiveBitIdenticalSummaries) {
 // Reference: the convergence requirement: halving the DEFAULT time step (RunOptions{}.dt)
 // must change the self-propelled speed by less than 0.5 % at H = 0.25 m, lambda = 8 m.
 // The H = 0.25 m, lambda = 8 m case from rest is not reliably "steady" inside a short run, so both
-// runs are compared on the mean hull speed over the same fixed window 60..120 s (after the 4.5 s
-// wave ramp and the ~40 s acceleration), recorded by the observer, rather than on the summary.
+// runs are compared on the mean hull speed over the same fixed window 120..180 s (after the 4.5 s
+// wave ramp and the acceleration), recorded by the observer, rather than on the summary. (The
+// window was 60..120 s up to session 16; with the mid-chord force direction, the built-in
+// default since session 17, the uncalibrated boat accelerates to 1.94 m/s for ~100 s, and at
+// 60..120 s the two steps' transients differed by 0.52 %.)
 TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHalved) {
   const double d = RunOptions{}.dt;
   auto window_speed = [](double dt) {
     CaseSpec cs = default_case(0.25, 8.0);
     cs.run.dt = dt;
-    cs.run.duration = 120.0;
+    cs.run.duration = 180.0;
     cs.run.stop_when_steady = false;
     double sum = 0.0, t_prev = -1.0, u_prev = 0.0;
     cs.run.observer = [&](const State& s, const Outputs&) {
-      if (s.t > 60.0 + 1e-9 && t_prev >= 60.0 - 1e-9)
+      if (s.t > 120.0 + 1e-9 && t_prev >= 120.0 - 1e-9)
         sum += 0.5 * (s.qd[0] + u_prev) * (s.t - t_prev);
       t_prev = s.t;
       u_prev = s.qd[0];
@@ -364,7 +367,7 @@ TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHal
   };
   const double v02 = window_speed(d), v01 = window_speed(0.5 * d);
   const double rel = std::abs(v01 - v02) / std::abs(v01);
-  std::cout << "[measured] mean speed 60..120 s: dt " << d << " -> " << v02 << " m/s, dt/2 -> "
+  std::cout << "[measured] mean speed 120..180 s: dt " << d << " -> " << v02 << " m/s, dt/2 -> "
             << v01 << " m/s, relative difference " << 100.0 * rel << " %\n";
   EXPECT_GT(v01, 0.5);  // the boat sails
   EXPECT_LT(rel, 0.005);

@@ -14,8 +14,8 @@ namespace {
 // Reference: the session-15 refits (calibration/README.md, "Session 15"). One of them, at cost
 // 89.0 (its fitted coefficients below, from its REPORT), fitted 0.25 m / 8 m with a 300 s window
 // of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
-// metastable (that set was fitted with the 3/4-chord force direction, the built-in default its
-// Coefficients start from). The shipped set at 0.25 m / 8 m (window 0.7056 m/s,
+// metastable (that set was fitted with the 3/4-chord force direction, set below: the built-in
+// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.7056 m/s,
 // calibration/REPORT.md, session 17; 0.7058 in session 16) is steady well inside both runs and must not be flagged, at
 // dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
@@ -31,6 +31,7 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   rejected.hull_viscous_heave = 0.60324790251421034;
   rejected.foil_lift_slope = 0.9203133500955234;
   rejected.hinge_stiffness = 0.90491212763986295;
+  rejected.foil_force_midchord = 0.0;  // the direction it was fitted with (session 15)
   EvalOptions e;  // the fit's run options: dt 0.025 s (calibration.toml [run])
   e.dt = 0.025;
   const auto bad = fit_consistency(v, rejected, {{0.25, 8.0}}, {0.6821}, e, 2);

@@ -67,9 +67,12 @@ TEST(Towing, StillWaterResistanceIsFrictionPlusWaveMakingAndFoilsFeelSectionDrag
 // session-12 review) and the hull's surge added mass, and the springs' strain energy (19 J). A
 // foil swinging back is a pitching stroke that may turn some of it into thrust: the dynamic-stall
 // foil, whose lagged lift deficit also lowers its induced drag since session 12 (separation drag
-// is not modelled in that variant, hydro/foil.hpp SeparationLag), reaches 1.033 m/s at 0.6 s.
+// is not modelled in that variant, hydro/foil.hpp SeparationLag), reaches 1.033 m/s at 0.6 s,
+// and since session 17 the quasi-steady foil with its lift on the mid-chord flow (the built-in
+// default now, coef.foil_force_midchord = 1: Garrick's leading-edge suction) does too, 1.016 m/s
+// after 1 s (+8 J of the springs' 19 J; with the 3/4-chord direction it gained nothing).
 // So the bound is the energy: the boat's dry-mass kinetic energy never exceeds that initial total,
-// over the whole run, and the boat keeps slowing down; the quasi-steady foil gains no speed at all.
+// over the whole run, and the boat keeps slowing down.
 TEST(Towing, FreeBoatInStillWaterSlowsDownAndNeverSpeedsUp) {
   for (double ds : {0.0, 1.0}) {
   SCOPED_TRACE(ds > 0 ? "dynamic stall on" : "quasi-steady stall");
@@ -110,7 +113,8 @@ TEST(Towing, FreeBoatInStillWaterSlowsDownAndNeverSpeedsUp) {
   }
   energy0 += 0.5 * mass * u0 * u0;
   EXPECT_LT(0.5 * mass * u_max * u_max, energy0) << "u_max = " << u_max;
-  if (ds == 0.0) EXPECT_LT(u_max_after_1s, 1.0);  // the quasi-steady foil: no speed gain at all
+  // The stroke's gain is a few percent of speed, far below the energy bound's ~1.1 m/s.
+  EXPECT_LT(u_max_after_1s, 1.05);
   EXPECT_LT(u_end, 0.3);   // and keeps slowing down (friction at low Re)
   // and the flow reattaches once the foils are back at small angles (Kirchhoff f -> 1).
   if (ds > 0.0) EXPECT_GT(f_end, 0.95);
@@ -120,7 +124,9 @@ TEST(Towing, FreeBoatInStillWaterSlowsDownAndNeverSpeedsUp) {
 // Waves give the boat held at 0.7 m/s a forward foil thrust (the paper's propulsion mechanism)
 // of tens of newtons that grows faster than linearly with wave height: for a linear foil response
 // the thrust goes as H^2 (ratio 2.78 from 0.15 to 0.25 m), stall and the hinge's give saturate
-// it somewhat. Measured with the uncalibrated defaults: 21.4 and 52.8 N (ratio 2.46); the CFD's
+// it somewhat. Measured with the uncalibrated defaults (`forecast --coefficients none --tow-speed
+// 0.7`): 16.2 and 39.4 N (ratio 2.43) since session 17's mid-chord default, 21.4 and 52.8 N
+// (2.46) with the 3/4-chord direction's spurious chordwise force before; the CFD's
 // self-propelled T_S at 0.15 / 0.25 m, 8 m is 35.7 / 66.0 N (Table 9, at lower speeds). A ratio
 // near 1.67 (linear in H) would mean the thrust mechanism had saturated.
 TEST(Towing, FoilThrustIsPositiveInWavesAndGrowsWithHeight) {

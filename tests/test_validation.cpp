@@ -297,9 +297,10 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 72.2, 3.0);
   EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 10.5, 3.0);
   EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.2, 3.0);
-  // The tandem wake at the shipped coefficients (fitted without it): 39.6 % in session 16 (39.2 %
-  // in session 15).
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 39.6, 3.0);
+  // The tandem wake at the shipped coefficients (fitted without it): 36.7 % in session 17 after the
+  // Michell grid's refit (39.6 % in session 16, 39.2 % in session 15; its runs are chaotic with
+  // the mid-chord direction, README "Variants", so it moves more than the others).
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 36.7, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
   // per file), I025-L refitted in session 15 with the 3/4-chord force direction (their files set
   // coef.foil_force_midchord = 0): the stall spread refitted to 600 s runs is the one with better

@@ -135,9 +135,10 @@ FoilForce circulatory_force(double Wx, double Wz, double chord_x, double chord_z
 
 /// The same with the force oriented on a second relative flow D (earth frame, m/s): lift
 /// perpendicular to D, drag along it, while the angle of attack, the coefficients and the dynamic
-/// pressure stay those of W. With coef.foil_force_midchord = 1 (the shipped calibration),
-/// sim/dynamics.cpp passes W at the 3/4 chord (Pistolesi: with C(k) = 1 the circulation is set by
-/// the incidence there) and D at the mid-chord (0, the built-in default, passes D = W): the bound circulation
+/// pressure stay those of W. With coef.foil_force_midchord = 1 (the built-in default since
+/// session 17, and the shipped calibration), sim/dynamics.cpp passes W at the 3/4 chord
+/// (Pistolesi: with C(k) = 1 the circulation is set by the incidence there) and D at the
+/// mid-chord (0, the model of sessions 1-15, passes D = W): the bound circulation
 /// feels the Kutta-Joukowski force rho Gamma x V with the flow relative to the plate's centre,
 /// where Kirchhoff's impulse (the added-mass forces) is formed too. Then the chordwise force of
 /// lift plus Kirchhoff's term -m33 theta' v_n is Garrick's leading-edge suction, 2 pi rho b w_mid^2

@@ -255,9 +255,9 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
 
     if (m.switches.foil_circulatory) {
       // Quasi-steady circulatory force: incidence at the 3/4-chord point (Pistolesi), force at
-      // c/4, lift perpendicular to (and drag along) the flow relative to the 3/4 chord (the
-      // built-in default) or, with coef.foil_force_midchord = 1 (the shipped calibration), to the
-      // mid-chord, where the Kutta-Joukowski force of the bound circulation belongs: with the
+      // c/4, lift perpendicular to (and drag along) the flow relative to the 3/4 chord
+      // (coef.foil_force_midchord = 0, the model of sessions 1-15) or, with 1 (the built-in
+      // default since session 17 and the shipped calibration), to the mid-chord, where the Kutta-Joukowski force of the bound circulation belongs: with the
       // 3/4-chord direction, lift and Kirchhoff's chordwise term -m33 theta' v_n count part of
       // the leading-edge suction twice (hydro/foil.hpp circulatory_force with D).
       // The polar's moment already contains the potential-flow (Munk) moment of the steady

@@ -99,13 +99,15 @@ struct Coefficients {
   /// in the vessel file).
   double hinge_stiffness = 1.0;
   /// Direction of the foils' circulatory force (hydro/foil.hpp circulatory_force): lift
-  /// perpendicular to, drag along, the flow relative to the 3/4-chord point (0: the built-in
-  /// default, the model of sessions 1-15) or to the mid-chord (1: the energy-consistent form,
-  /// whose chordwise force with Kirchhoff's term is Garrick's leading-edge suction; the shipped
-  /// calibration sets it since session 16); in between, the direction flow is blended. The
-  /// 3/4-chord direction adds a chordwise force m33 theta' Q that lets an ideal foil take energy
-  /// from still water (README, "The foils' chordwise force"), -
-  double foil_force_midchord = 0.0;
+  /// perpendicular to, drag along, the flow relative to the 3/4-chord point (0: the model of
+  /// sessions 1-15, and the built-in default up to session 16) or to the mid-chord (1: the
+  /// energy-consistent form, whose chordwise force with Kirchhoff's term is Garrick's
+  /// leading-edge suction; set by the shipped calibration since session 16 and the built-in
+  /// default since session 17, so that no uncalibrated model carries the defect); in between,
+  /// the direction flow is blended. The 3/4-chord direction adds a chordwise force m33 theta' Q
+  /// that lets an ideal foil take energy from still water (README, "The foils' chordwise
+  /// force"). Coefficient files written before session 16 set it to 0 explicitly, -
+  double foil_force_midchord = 1.0;
   /// Experimental (session 16): weight of the static separation point in that direction, so
   /// that only the attached part of the force turns to the mid-chord flow (hydro/foil.hpp
   /// circulatory_force attached_weight); 0 = off, the shipped set, -

@@ -347,7 +347,10 @@ TEST(ForecastDeterminism, IdenticalRunsGiveBitIdenticalSummaries) {
 // wave ramp and the acceleration), recorded by the observer, rather than on the summary. (The
 // window was 60..120 s up to session 16; with the mid-chord force direction, the built-in
 // default since session 17, the uncalibrated boat accelerates to 1.94 m/s for ~100 s, and at
-// 60..120 s the two steps' transients differed by 0.52 %.)
+// 60..120 s the test failed: the two steps' transients differed by 0.52 %. The requirement is
+// about the self-propelled speed, not the acceleration, so the window was moved past it to make
+// the test measure that again: 0.0007 % at 120..180 s, and the forecasts' own answers, below,
+// differ by 0.05 %.)
 TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHalved) {
   const double d = RunOptions{}.dt;
   auto window_speed = [](double dt) {

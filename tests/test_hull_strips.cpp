@@ -167,6 +167,69 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
   }
 }
 
+// Reference: Salvesen, Tuck & Faltinsen (1970), forward-speed coupling coefficients for pitch
+// positive bow down (generalized moment -x F_z): B53 = -U A33 and A53 = +U B33 / omega^2 (so a
+// heaving hull at speed U feels a pitch moment +U a33 z' + U b33 z), B35 = +U A33 and A35 =
+// -U B33 / omega^2 (a pitching one a heave force -U a33 theta' - U b33 theta), and no term linear
+// in U in B55 (the pitch moment of a pure pitch rate cancels). The energy test of
+// tests/test_dynamics.cpp cannot see a sign flip of a whole antisymmetric pair; this checks each
+// sign on one strip (a33 dx = 100 kg, 1 m ahead of the CG), as the difference between the
+// kernel with the terms on (U = 1 m/s) and off, in still water.
+TEST(StripForces, ForwardSpeedTermsHaveTheSignsOfSalvesenTuckFaltinsen) {
+  SectionShape sec;
+  StripArrays s;
+  s.n = 1;
+  s.kb = section_centroid_height(sec);
+  s.rx[0] = 1.0;
+  s.rz[0] = -s.kb;  // the centroid at the CG's height: dp/dtheta = (0, -1) for a level hull
+  s.w[0] = 1.0;
+  s.dx[0] = 0.1;
+  s.a33dx[0] = 100.0;
+  s.bwl0[0] = 0.5;
+  s.area0[0] = 0.1;
+  StripFlow f{};
+  auto diff = [&](double z, double w, double theta, double theta_dot, double prefactor, double h_rest) {
+    s.h_rest[0] = h_rest;
+    StripMotion m;
+    m.z = z;
+    m.u = 1.0;
+    m.w = w;
+    m.theta_dot = theta_dot;
+    m.cos_theta = std::cos(theta);
+    m.sin_theta = std::sin(theta);
+    m.omega_sq = 3.0 * 3.0;
+    m.damping_prefactor = prefactor;
+    m.viscous_heave = 0.0;
+    StripForces off, on;
+    strip_forces_reference(sec, s, f, m, off);
+    m.forward_speed = 1.0;
+    m.tan_theta = std::tan(theta);
+    strip_forces_reference(sec, s, f, m, on);
+    struct { double fz, moment, b33; } d{on.fz[0] - off.fz[0], on.moment[0] - off.moment[0],
+                                          w != 0.0 ? off.b33_wr2[0] / (w * w) : 0.0};
+    return d;
+  };
+  // Its immersion is h = kb - z (hull_strips.cpp: measured at the centroid, here at height z):
+  // that is the rest immersion at z = 0.
+  const double T = s.kb;
+  // Heave rate 0.1 m/s, no damping: pitch moment +U a33 z' = +10 N m, no heave force.
+  auto a = diff(0.0, 0.1, 0.0, 0.0, 0.0, T);
+  EXPECT_NEAR(a.moment, 10.0, 1e-9);
+  EXPECT_NEAR(a.fz, 0.0, 1e-9);
+  // Pitch rate 0.2 rad/s: heave force -U a33 theta' = -20 N, and the pitch moment of the pure
+  // pitch rate cancels (+U a33 x theta' from that force's arm, -U a33 x theta' from the moment).
+  auto b = diff(0.0, 0.0, 0.0, 0.2, 0.0, T);
+  EXPECT_NEAR(b.fz, -20.0, 1e-9);
+  EXPECT_NEAR(b.moment, 0.0, 1e-9);
+  // With radiation damping, the hull 2 cm above its rest immersion and heaving at 0.1 m/s:
+  // moment +U (a33 z' + b33 z); trimmed 0.02 rad bow down at rest: heave force -U b33 tan(theta).
+  auto c = diff(0.02, 0.1, 0.0, 0.0, 5000.0, T);
+  ASSERT_GT(c.b33, 1.0);
+  EXPECT_NEAR(c.moment, 10.0 + c.b33 * 0.02, 1e-9 * (1.0 + c.b33));
+  auto d = diff(0.0, 1e-3, 0.02, 0.0, 5000.0, T);  // a small heave rate to read b33
+  EXPECT_NEAR(d.fz, -d.b33 * std::tan(0.02), 1e-6 * d.b33);
+}
+
 // The AVX2 kernels and their scalar fallbacks (CPUs without AVX2) give the same numbers bit for
 // bit: the sweep arrays directly, and a whole forecast (determinism across machines).
 TEST(StripSweep, ScalarFallbackEqualsAvx2KernelBitForBit) {

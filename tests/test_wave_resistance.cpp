@@ -123,8 +123,8 @@ TEST(MichellWaveResistance, BatchedTableEqualsTheOneAngleAtATimeSumsOnBothPaths)
 // Reference: the direct Michell integral (cw_unbatched above) between the grid speeds. The
 // interference humps of the paper's 4 m demihull (B 0.5 m, T 0.3 m, waterline exponent 1.33)
 // are ~0.05-0.3 m/s apart at 0.8-1.5 m/s; on the 0.1 m/s grid of sessions 1-16 linear
-// interpolation missed them by up to 0.64 N per demihull at 1.15 m/s (1.3 N for the pair at
-// 1.35 m/s), 40-50 % of R_W there. The segmented grid must follow the integral to 0.05 N plus
+// interpolation missed them by up to 0.55-0.65 N per demihull (1.1-1.3 N for the pair) near 1.15
+// and 1.35 m/s, 40-50 % of R_W there. The segmented grid must follow the integral to 0.05 N plus
 // 1 % of R_W from 0.5 to 3 m/s (measured: 0.04 N at most below 2.2 m/s, where R_W is a few
 // newtons; 0.07 N of ~60 N on the broad last hump, on the 0.05 m/s segment; a 0.1 m/s last
 // segment starting at 2.2 m/s failed it there, 0.2 N of 13 N).

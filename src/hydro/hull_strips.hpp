@@ -92,16 +92,22 @@ struct StripMotion {
   /// above do). Two consequences, per strip:
   /// (1) the slab sees the hull's surface rise at U tan(theta) when the hull is trimmed bow
   ///     down, so w_r gains U tan(theta) (radiation and viscous damping, Gerritsma-Beukelman) and
-  ///     the added-mass force -a33 d/dt of it, taken as -a33 U theta' (1 + tan^2 theta) (the
-  ///     U' tan(theta) part, ~7 % of it, would put an asymmetric surge-heave term into the mass
-  ///     matrix and is left out): STF's B35 = +U A33 and A35 = -U B33 / omega_e^2;
+  ///     the added-mass force -a33 d/dt of it, taken as -a33 U theta' (1 + tan^2 theta): STF's
+  ///     B35 = +U A33 and A35 = -U B33 / omega_e^2. The U' tan(theta) part is left out: it
+  ///     would put an asymmetric surge-heave entry into the mass matrix, and it is not small
+  ///     (estimated from the amplitudes at 0.25 m / 8 m, surge speed +-0.18 m/s and pitch
+  ///     +-4 deg at omega_e = 3.3 rad/s: ~1/4 of U theta', not measured in a run);
   /// (2) U d/dx integrated by parts against the pitch arm -x gives the pure generalized pitch
   ///     moment U (a33 w_r + b33 s_r) per strip, s_r = h_rest - h the relative displacement
   ///     (heave sums U [a33 w_r + b33 s_r] over the ends, zero where the breadth vanishes):
   ///     STF's B53 = -U A33, A53 = U B33 / omega_e^2, plus their Munk moment U^2 A33 theta.
   /// The pair in (1) and (2) from a33 is antisymmetric, so it does no work over a motion (a
   /// gyroscopic coupling); STF's U^2 B33 / omega_e^2 pitch damping, which in the time domain needs the
-  /// time integral of U tan(theta), is left out.
+  /// time integral of U tan(theta), is left out. tan(theta) is the absolute pitch and s_r is
+  /// measured from the zero-speed rest state, so the mean trim and sinkage under way also give
+  /// steady terms (-U b33 tan(mean theta) in heave, U b33 mean s_r in pitch, a (U mean theta)^2
+  /// part in Gerritsma-Beukelman) that STF's zero-mean harmonic terms do not have; small at the
+  /// paper's speeds (mean trim 0.3 deg against the +-4 deg swing at 0.25 m / 8 m).
   double forward_speed = 0.0;
   double tan_theta = 0.0;  ///< tan of the hull pitch, with forward_speed (the slab term)
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -25,8 +26,9 @@ double WaveResistanceTable::resistance(double u, double rho) const {
     // The segment holding a (kWaveResistanceGrid), then linear interpolation within it. Beyond
     // the table (6 m/s) C_W is held at its last value; the clamp also keeps the integer
     // conversion defined for any finite speed.
+    constexpr int last = static_cast<int>(std::size(kWaveResistanceGrid)) - 1;
     int off = 0, sg = 0;
-    while (sg < 2 && a >= kWaveResistanceGrid[sg + 1].u_start) off += kWaveResistanceGrid[sg++].intervals;
+    while (sg < last && a >= kWaveResistanceGrid[sg + 1].u_start) off += kWaveResistanceGrid[sg++].intervals;
     const SpeedGridSegment& seg = kWaveResistanceGrid[sg];
     const double x = std::min((a - seg.u_start) / seg.du, static_cast<double>(seg.intervals));
     const int i = std::min(static_cast<int>(x), seg.intervals - 1);

@@ -13,10 +13,10 @@ namespace wavecat {
 
 /// The speed grid, m/s: uniform steps in three segments, fine where Michell's interference humps
 /// are close together. Their spacing in speed grows as U^3 (the bow-stern phase is g L / U^2):
-/// for the 4 m hull ~0.05 m/s apart at 0.8 m/s, ~0.25 m/s at 1.2 m/s, broad beyond Fn = 0.35.
+/// for the 4 m hull ~0.05 m/s apart at 0.8 m/s, ~0.15 m/s at 1.2 m/s, broad beyond Fn = 0.35.
 /// Up to session 16 the grid was 0.1 m/s throughout, and linear interpolation cut across the
 /// humps below 2 m/s: R_W of both demihulls 0.17 N low at 0.85 m/s, 0.48 N (half) at 0.95 m/s,
-/// 1.1 N at 1.15 m/s, 1.3 N high at 1.35 m/s, against a 0.002 m/s grid; with this one (219
+/// 1.1-1.3 N near 1.15 m/s (low) and 1.35 m/s (high), against a 0.002 m/s grid; with this one (219
 /// speeds instead of 58) at most 0.04 N per demihull below 2.2 m/s and 0.07 N of ~60 N on the
 /// last hump (tests/test_wave_resistance.cpp), for a few milliseconds more per hull geometry
 /// (tables are cached).
@@ -27,7 +27,7 @@ struct SpeedGridSegment {
 inline constexpr SpeedGridSegment kWaveResistanceGrid[3] = {{0.3, 0.01, 70}, {1.0, 0.02, 80}, {2.6, 0.05, 68}};
 
 struct WaveResistanceTable {
-  double u0 = 0.3;             ///< first grid speed, m/s (below it C_W ~ U^4)
+  double u0 = kWaveResistanceGrid[0].u_start;  ///< first grid speed, m/s (below it C_W ~ U^4)
   std::vector<double> cw;      ///< wave-making coefficient on the wetted surface at speed(i), -
   double wetted_surface = 0;   ///< m^2 of one demihull
   /// R_W of one demihull at speed u (m/s), N (sign follows u).

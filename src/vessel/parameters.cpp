@@ -84,7 +84,8 @@ std::vector<ParamInfo> build_table() {
   add("coef.foil_stall_spread", "deg", 0.0, 15.0, "spanwise spread of foil stall: std. dev. of the local angle of attack along the span (0 = off)", [](Vessel&, Coefficients& c) -> double& { return c.foil_stall_spread; }, kDeg, ParamKind::Coefficient);
   coef("hinge_stiffness", 0.05, 20.0, "multiplier on both foil pairs' hinge spring stiffness (the paper gives no spring)", [](Coefficients& c) -> double& { return c.hinge_stiffness; });
   coef("foil_force_midchord", 0.0, 1.0, "direction of the foils' lift and drag: the 3/4-chord flow (0, sessions 1-15) or the mid-chord flow (1, energy-consistent: the default since session 17, and the shipped calibration's)", [](Coefficients& c) -> double& { return c.foil_force_midchord; });
-  t.back().later_switch = true;
+  // Not a later switch since session 17: its default (1) is not the model of the files that
+  // omit it (sessions 1-15 wrote none and meant 0), so a file without it is warned about.
   coef("foil_force_attached_only", 0.0, 1.0, "experimental: turn only the attached part of the foil force to the mid-chord flow (weight of the static separation point; 0 = off)", [](Coefficients& c) -> double& { return c.foil_force_attached_only; });
   t.back().later_switch = true;
   coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, 1 = on)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });

@@ -24,9 +24,10 @@ struct ParamInfo {
   ParamKind kind = ParamKind::Vessel;
   bool integer = false;
   std::function<double&(Vessel&, Coefficients&)> ref;  ///< the SI field
-  /// A model switch added after coefficients files and sweeps were first written (session 8):
-  /// at 0 it is the model from before, so a file may omit it (no partial-file warning) and a
-  /// sweep's fingerprint leaves it out at 0 (older sweeps still resume).
+  /// A model switch added after coefficients files and sweeps were first written (session 8)
+  /// whose built-in default 0 is the model from before, so a file may omit it (no partial-file
+  /// warning) and a sweep's fingerprint leaves it out at 0 (older sweeps still resume). A switch
+  /// whose default is not 0 (coef.foil_force_midchord since session 17) is not one.
   bool later_switch = false;
 };
 

@@ -106,7 +106,9 @@ struct Coefficients {
   /// default since session 17, so that no uncalibrated model carries the defect); in between,
   /// the direction flow is blended. The 3/4-chord direction adds a chordwise force m33 theta' Q
   /// that lets an ideal foil take energy from still water (README, "The foils' chordwise
-  /// force"). Coefficient files written before session 16 set it to 0 explicitly, -
+  /// force"). The bundled coefficient files of sessions 1-15 set it to 0 explicitly; any other
+  /// file written before session 16 lacks the key (it meant 0) and gets the partial-file
+  /// warning naming it (it is not a later switch, parameters.hpp), -
   double foil_force_midchord = 1.0;
   /// Experimental (session 16): weight of the static separation point in that direction, so
   /// that only the attached part of the force turns to the mid-chord flow (hydro/foil.hpp

@@ -157,7 +157,9 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
       EXPECT_NEAR(a.fx[i], gf[0], 1e-12 * (1.0 + std::abs(Fx))) << i;
       // ... and U d/dx of the sectional momentum, integrated by parts against the pitch arm: a
       // pure pitch moment U (a33 w_r + b33 s_r), s_r = h_rest - h.
-      const double M_fs = U * (s.a33dx[i] * wr + b33 * (s.h_rest[i] - h));
+      // The slab's displacement at the encounter frequency: -U theta' sec^2 / omega^2.
+      const double slab_disp = -U * m.theta_dot / (std::cos(0.05) * std::cos(0.05)) / m.omega_sq;
+      const double M_fs = U * (s.a33dx[i] * wr + b33 * ((s.h_rest[i] - h) + slab_disp));
       EXPECT_NEAR(a.moment[i], gf[2] + M_fs, tol + 1e-12 * std::abs(M_fs)) << i;
       EXPECT_NEAR(a.dz_dtheta[i], pk.dp_dtheta[1], 1e-14) << i;
       EXPECT_NEAR(a.b33_wr2[i], b33 * wr * wr, 1e-12 * (1.0 + b33 * wr * wr)) << i;
@@ -170,8 +172,8 @@ TEST(StripForces, VectorKernelEqualsScalarReferenceBitForBit) {
 // Reference: Salvesen, Tuck & Faltinsen (1970), forward-speed coupling coefficients for pitch
 // positive bow down (generalized moment -x F_z): B53 = -U A33 and A53 = +U B33 / omega^2 (so a
 // heaving hull at speed U feels a pitch moment +U a33 z' + U b33 z), B35 = +U A33 and A35 =
-// -U B33 / omega^2 (a pitching one a heave force -U a33 theta' - U b33 theta), and no term linear
-// in U in B55 (the pitch moment of a pure pitch rate cancels). The energy test of
+// -U B33 / omega^2 (a pitching one a heave force -U a33 theta' - U b33 theta), no term linear
+// in U in B55 (the pitch moment of a pure pitch rate cancels), and B55's U^2 B33 / omega^2. The energy test of
 // tests/test_dynamics.cpp cannot see a sign flip of a whole antisymmetric pair; this checks each
 // sign on one strip (a33 dx = 100 kg, 1 m ahead of the CG), as the difference between the
 // kernel with the terms on (U = 1 m/s) and off, in still water.
@@ -228,6 +230,10 @@ TEST(StripForces, ForwardSpeedTermsHaveTheSignsOfSalvesenTuckFaltinsen) {
   EXPECT_NEAR(c.moment, 10.0 + c.b33 * 0.02, 1e-9 * (1.0 + c.b33));
   auto d = diff(0.0, 1e-3, 0.02, 0.0, 5000.0, T);  // a small heave rate to read b33
   EXPECT_NEAR(d.fz, -d.b33 * std::tan(0.02), 1e-6 * d.b33);
+  // Pitch rate 0.2 rad/s with damping: B55's U^2 B33 / omega^2, a moment -U^2 b33 theta' / omega^2
+  // (omega = 3 rad/s), on top of the a33 parts (which cancel) and U a33 z' of the small heave rate.
+  auto e = diff(0.0, 1e-3, 0.0, 0.2, 5000.0, T);
+  EXPECT_NEAR(e.moment, 100.0 * 1e-3 - d.b33 * 0.2 / 9.0, 1e-9 * (1.0 + d.b33));  // b33 as in d
 }
 
 // The AVX2 kernels and their scalar fallbacks (CPUs without AVX2) give the same numbers bit for

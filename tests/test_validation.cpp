@@ -290,11 +290,10 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // change in the Wagner/Jones states, the separation lag or the stall spread is seen here.
   EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 15.9, 3.0);
   EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 60.3, 3.0);
-  // Session 17: the hull's forward-speed terms (Salvesen-Tuck-Faltinsen) at the shipped
-  // coefficients, fitted without them: the boat sails 30-40 % faster (32.2 %, 32.1 % after the
-  // Michell grid's refit); refitted they are
-  // variants O and P below.
-  EXPECT_NEAR(cfd_err("hull forward-speed terms (STF)"), 32.1, 3.0);
+  // Session 17: the hull's forward-speed terms (Salvesen-Tuck-Faltinsen, with B55's U^2 B33 /
+  // omega^2 pitch damping) at the shipped coefficients, fitted without them: the boat sails
+  // 25-35 % faster (30.1 %); refitted they are variants O and P below.
+  EXPECT_NEAR(cfd_err("hull forward-speed terms (STF)"), 30.1, 3.0);
   EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 72.2, 3.0);
   EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 10.5, 3.0);
   EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.2, 3.0);
@@ -336,14 +335,13 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // but four flagged cells in its REPORT (not shipped).
   EXPECT_NEAR(after("N_attached_only", 0), 11.7, 1.5) << r.out;
   EXPECT_NEAR(after("N_attached_only", 1), 6.3, 1.5) << r.out;
-  // Session 17: the forward-speed terms refitted, alone (variants/O_forward_speed.toml: 10.1 %,
-  // tank 3.7 %, cost 119.0 against the shipped 118.7) and with N's attached-only direction
-  // (variants/P_attached_forward_speed.toml: 8.6 %, tank 8.6 %, cost 74.1, lift slope 0.85; 8.5 /
-  // 8.7 % before the Michell grid's refit).
-  EXPECT_NEAR(after("O_forward_speed", 0), 10.1, 1.5) << r.out;
-  EXPECT_NEAR(after("O_forward_speed", 1), 3.7, 1.5) << r.out;
-  EXPECT_NEAR(after("P_attached_forward_speed", 0), 8.6, 1.5) << r.out;
-  EXPECT_NEAR(after("P_attached_forward_speed", 1), 8.6, 1.5) << r.out;
+  // Session 17: the forward-speed terms refitted, alone (variants/O_forward_speed.toml: 8.8 %,
+  // tank 4.1 %, cost 103.3 against the shipped 118.7) and with N's attached-only direction
+  // (variants/P_attached_forward_speed.toml: 9.9 %, tank 9.6 %, cost 84.1, lift slope 0.85).
+  EXPECT_NEAR(after("O_forward_speed", 0), 8.8, 1.5) << r.out;
+  EXPECT_NEAR(after("O_forward_speed", 1), 4.1, 1.5) << r.out;
+  EXPECT_NEAR(after("P_attached_forward_speed", 0), 9.9, 1.5) << r.out;
+  EXPECT_NEAR(after("P_attached_forward_speed", 1), 9.6, 1.5) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

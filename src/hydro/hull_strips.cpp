@@ -32,6 +32,9 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
   const double kb = s.kb;  // a local: the stores to out.* could otherwise alias it
   const double U_fs = m.forward_speed, slab_w = U_fs * m.tan_theta;
   const double slab_rate = U_fs * thd * (1.0 + m.tan_theta * m.tan_theta);
+  // The slab's displacement, the time integral of U tan(theta), for a motion at the encounter
+  // frequency: -(its rate) / omega^2 (StripMotion::forward_speed).
+  const double slab_disp = m.omega_sq > 0.0 ? -slab_rate / m.omega_sq : 0.0;
   for (int i = 0; i < s.n; ++i) {
     const double rx = s.rx[i], rzc = s.rz[i] + kb;
     // Section centroid r = (rx, rz + kb), where the strip's forces act: R r = (Rr_x, Rr_z) and
@@ -73,7 +76,7 @@ void strip_loop(const SectionShape& sec, const StripArrays& s, const StripFlow& 
     const double Fx = m.surge_wave_density * s.area0[i] * s.dx[i] * f.ut_rest[i];
     out.fx[i] = Fx;
     out.fz[i] = Fz;
-    out.moment[i] = dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * (s.h_rest[i] - h));
+    out.moment[i] = dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * ((s.h_rest[i] - h) + slab_disp));
     out.dz_dtheta[i] = dpz;
   }
 }
@@ -109,6 +112,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
   const double kb = s.kb;  // as in strip_loop
   const double U_fs = m.forward_speed, slab_w = U_fs * m.tan_theta;
   const double slab_rate = U_fs * m.theta_dot * (1.0 + m.tan_theta * m.tan_theta);
+  const double slab_disp = m.omega_sq > 0.0 ? -slab_rate / m.omega_sq : 0.0;  // as in strip_loop
   for (int i = 0; i < s.n; i += kLanes) {
     const v4d rx = load(s.rx + i), rzc = load(s.rz + i) + kb, w = load(s.w + i), dx = load(s.dx + i);
     const v4d bwl0 = load(s.bwl0 + i);
@@ -142,7 +146,7 @@ void wigley_strips(const SectionShape& sec, const StripArrays& s, const StripFlo
     const v4d Fx = m.surge_wave_density * load(s.area0 + i) * dx * load(f.ut_rest + i);
     store(out.fx + i, Fx);
     store(out.fz + i, Fz);
-    store(out.moment + i, dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * (load(s.h_rest + i) - h)));
+    store(out.moment + i, dpx * Fx + dpz * Fz + U_fs * (a33 * wr + b33 * ((load(s.h_rest + i) - h) + slab_disp)));
     store(out.dz_dtheta + i, dpz);
   }
 }

@@ -98,12 +98,15 @@ struct StripMotion {
   ///     (estimated from the amplitudes at 0.25 m / 8 m, surge speed +-0.18 m/s and pitch
   ///     +-4 deg at omega_e = 3.3 rad/s: ~1/4 of U theta', not measured in a run);
   /// (2) U d/dx integrated by parts against the pitch arm -x gives the pure generalized pitch
-  ///     moment U (a33 w_r + b33 s_r) per strip, s_r = h_rest - h the relative displacement
-  ///     (heave sums U [a33 w_r + b33 s_r] over the ends, zero where the breadth vanishes):
-  ///     STF's B53 = -U A33, A53 = U B33 / omega_e^2, plus their Munk moment U^2 A33 theta.
+  ///     moment U (a33 w_r + b33 s_r) per strip, s_r the relative displacement: h_rest - h plus
+  ///     the slab's own, the time integral of U tan(theta), taken for a motion at the encounter
+  ///     frequency as -U theta' sec^2(theta) / omega_e^2 (heave sums U [a33 w_r + b33 s_r] over
+  ///     the ends, zero where the breadth vanishes): STF's B53 = -U A33, A53 = U B33 / omega_e^2,
+  ///     the Munk moment U^2 A33 theta (A55's U^2 A33 / omega_e^2) and B55's pitch damping
+  ///     U^2 B33 / omega_e^2 (since session 17's review; in the time domain exact only for
+  ///     harmonic pitch, which the forced motion is).
   /// The pair in (1) and (2) from a33 is antisymmetric, so it does no work over a motion (a
-  /// gyroscopic coupling); STF's U^2 B33 / omega_e^2 pitch damping, which in the time domain needs the
-  /// time integral of U tan(theta), is left out. tan(theta) is the absolute pitch and s_r is
+  /// gyroscopic coupling). tan(theta) is the absolute pitch and s_r is
   /// measured from the zero-speed rest state, so the mean trim and sinkage under way also give
   /// steady terms (-U b33 tan(mean theta) in heave, U b33 mean s_r in pitch, a (U mean theta)^2
   /// part in Gerritsma-Beukelman) that STF's zero-mean harmonic terms do not have; small at the

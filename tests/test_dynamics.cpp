@@ -212,6 +212,38 @@ TEST(CalmWaterEnergy, ConservativeModelKeepsTotalEnergy) {
   EXPECT_LT(r.drift, 1e-5 * E_osc);
 }
 
+/// The ideal boat of the two calm-water tests below: no resistance, no hull radiation or viscous
+/// damping, no hinge damping, thin-airfoil foils (cl = 2 pi alpha, no drag) with 2-D added mass
+/// (foil_added_mass = 1, Theodorsen with C(k) = 1) and the energy-consistent mid-chord force
+/// direction; started with 3 cm of heave, 0.01 rad of pitch and the foils deflected, then every
+/// body moving at 1 m/s. E_osc is the oscillation energy before the forward speed is added.
+struct IdealBoat {
+  Model m;
+  State s0;
+  double E_osc = 0;
+};
+IdealBoat ideal_boat_under_way(double forward_speed_terms) {
+  Vessel v;
+  Coefficients c;
+  load_parameter_file(default_vessel_path(), false, v, c);
+  c.hull_radiation_damping = 0.0;
+  c.hull_viscous_heave = 0.0;
+  c.hull_forward_speed_terms = forward_speed_terms;
+  c.foil_added_mass = 1.0;      // 2-D added mass, as Theodorsen's theory has it
+  c.foil_force_midchord = 1.0;  // the energy-consistent force direction (the shipped calibration's)
+  v.foil[0].damping = v.foil[1].damping = 0.0;
+  BuildOptions bo;
+  bo.switches.hull_resistance = false;
+  IdealBoat b{build_model(v, c, WaveSpec{}, bo), State{}, 0.0};
+  for (FoilBody& f : b.m.foils) f.polar.thin_airfoil = true;
+  const double E_rest = calm_water_energy(b.m, rest_state(b.m));
+  b.s0 = assemble_state(b.m, 0.0, b.m.rest_z + 0.03, b.m.rest_theta + 0.01, b.m.rest_phi[0] + 0.1,
+                        b.m.rest_phi[1] - 0.05);
+  b.E_osc = calm_water_energy(b.m, b.s0) - E_rest;
+  for (int k = 0; k < 3; ++k) b.s0.qd[3 * k] = 1.0;
+  return b;
+}
+
 // Reference: Salvesen, Tuck & Faltinsen (1970). The forward-speed terms of strip theory that come
 // from the added mass, B35 = +U A33 in heave and B53 = -U A33 in pitch, are antisymmetric: a
 // gyroscopic coupling, which does no work over any motion. So the conservative boat of the test
@@ -223,24 +255,10 @@ TEST(CalmWaterEnergy, ConservativeModelKeepsTotalEnergy) {
 // (the heave half's rate term -a33 U theta' patched out by hand) 0.149 J, with only the heave
 // half 0.236 J. Tolerance 0.5 % (0.059 J), between.
 TEST(CalmWaterEnergy, ForwardSpeedTermsOfStripTheoryDoNoWork) {
-  Vessel v;
-  Coefficients c;
-  load_parameter_file(default_vessel_path(), false, v, c);
-  c.hull_radiation_damping = 0.0;
-  c.hull_viscous_heave = 0.0;
-  c.hull_forward_speed_terms = 1.0;
-  c.foil_added_mass = 1.0;      // the ideal foils of IdealFoilEnergy below, which conserve
-  c.foil_force_midchord = 1.0;  // energy under way (without circulation the foils do not)
-  v.foil[0].damping = v.foil[1].damping = 0.0;
-  BuildOptions bo;
-  bo.switches.hull_resistance = false;
-  Model m = build_model(v, c, WaveSpec{}, bo);
-  for (FoilBody& f : m.foils) f.polar.thin_airfoil = true;
-  const double E_rest = calm_water_energy(m, rest_state(m));
-  State s0 = assemble_state(m, 0.0, m.rest_z + 0.03, m.rest_theta + 0.01, m.rest_phi[0] + 0.1,
-                            m.rest_phi[1] - 0.05);
-  const double E_osc = calm_water_energy(m, s0) - E_rest;  // before the forward speed is added
-  for (int b = 0; b < 3; ++b) s0.qd[3 * b] = 1.0;
+  IdealBoat b = ideal_boat_under_way(1.0);
+  const Model& m = b.m;
+  const State& s0 = b.s0;
+  const double E_osc = b.E_osc;
   ASSERT_GT(E_osc, 1.0);
   const EnergyRun r = energy_run(m, s0);
   std::cout << "[measured] forward-speed terms at 1 m/s, conservative boat: oscillation energy "
@@ -263,23 +281,10 @@ TEST(CalmWaterEnergy, ForwardSpeedTermsOfStripTheoryDoNoWork) {
 // sessions 1-15) the chordwise force exceeds Garrick's leading-edge suction by m33 theta' Q, and
 // the same run gains 1.43 J, 12 %, from nothing (asserted too); the tolerance, 1 %, lies between.
 TEST(IdealFoilEnergy, MidChordForceDirectionTurnsOscillationEnergyIntoSpeedWithoutGain) {
-  Vessel v;
-  Coefficients c;
-  load_parameter_file(default_vessel_path(), false, v, c);
-  c.hull_radiation_damping = 0.0;
-  c.hull_viscous_heave = 0.0;
-  c.foil_added_mass = 1.0;  // 2-D added mass, as Theodorsen's theory has it
-  c.foil_force_midchord = 1.0;  // the energy-consistent force direction (the shipped calibration's)
-  v.foil[0].damping = v.foil[1].damping = 0.0;
-  BuildOptions bo;
-  bo.switches.hull_resistance = false;
-  Model m = build_model(v, c, WaveSpec{}, bo);
-  for (FoilBody& f : m.foils) f.polar.thin_airfoil = true;
-  const double E_rest = calm_water_energy(m, rest_state(m));
-  State s0 = assemble_state(m, 0.0, m.rest_z + 0.03, m.rest_theta + 0.01, m.rest_phi[0] + 0.1,
-                            m.rest_phi[1] - 0.05);
-  const double E_osc = calm_water_energy(m, s0) - E_rest;  // before the forward speed is added
-  for (int b = 0; b < 3; ++b) s0.qd[3 * b] = 1.0;
+  IdealBoat b = ideal_boat_under_way(0.0);
+  Model& m = b.m;
+  const State& s0 = b.s0;
+  const double E_osc = b.E_osc;
   ASSERT_GT(E_osc, 1.0);
   const EnergyRun r = energy_run(m, s0);
   std::cout << "[measured] ideal thin foils: oscillation energy " << E_osc << " J, max |E - E0| = "

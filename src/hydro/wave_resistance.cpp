@@ -18,6 +18,7 @@ double WaveResistanceTable::resistance(double u, double rho) const {
   const double a = std::abs(u);
   if (!std::isfinite(a)) return std::numeric_limits<double>::quiet_NaN();  // diverged state: no table index
   double c;
+  const double u0 = kWaveResistanceGrid[0].u_start;
   if (a <= u0) {
     // Below the table: wave resistance falls off steeply (C_W ~ U^4 is a gentle upper bound).
     const double r = a / u0;

@@ -27,7 +27,6 @@ struct SpeedGridSegment {
 inline constexpr SpeedGridSegment kWaveResistanceGrid[3] = {{0.3, 0.01, 70}, {1.0, 0.02, 80}, {2.6, 0.05, 68}};
 
 struct WaveResistanceTable {
-  double u0 = kWaveResistanceGrid[0].u_start;  ///< first grid speed, m/s (below it C_W ~ U^4)
   std::vector<double> cw;      ///< wave-making coefficient on the wetted surface at speed(i), -
   double wetted_surface = 0;   ///< m^2 of one demihull
   /// R_W of one demihull at speed u (m/s), N (sign follows u).

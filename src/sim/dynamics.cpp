@@ -108,7 +108,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
   sm.viscous_heave = cf.hull_viscous_heave;
   sm.surge_wave_density = rho * (1.0 + cf.hull_surge_added_mass);
   sm.forward_speed = cf.hull_forward_speed_terms * u;  // 0: off (hydro/hull_strips.hpp)
-  sm.tan_theta = Rh.s / Rh.c;
+  sm.tan_theta = sm.forward_speed != 0.0 ? Rh.s / Rh.c : 0.0;  // only the switch reads it
   StripForces sf;
   strip_forces(m.section, m.strips, flow, sm, sf);
   double fhx = fh[0], fhz = fh[1], fht = fh[2];
@@ -257,9 +257,10 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
       // Quasi-steady circulatory force: incidence at the 3/4-chord point (Pistolesi), force at
       // c/4, lift perpendicular to (and drag along) the flow relative to the 3/4 chord
       // (coef.foil_force_midchord = 0, the model of sessions 1-15) or, with 1 (the built-in
-      // default since session 17 and the shipped calibration), to the mid-chord, where the Kutta-Joukowski force of the bound circulation belongs: with the
-      // 3/4-chord direction, lift and Kirchhoff's chordwise term -m33 theta' v_n count part of
-      // the leading-edge suction twice (hydro/foil.hpp circulatory_force with D).
+      // default since session 17 and the shipped calibration), to the mid-chord, where the
+      // Kutta-Joukowski force of the bound circulation belongs: with the 3/4-chord direction,
+      // lift and Kirchhoff's chordwise term -m33 theta' v_n count part of the leading-edge
+      // suction twice (hydro/foil.hpp circulatory_force with D).
       // The polar's moment already contains the potential-flow (Munk) moment of the steady
       // flow, so Kirchhoff's Munk term is not added here (it would be counted twice).
       double Wx = f3.u - p3.vx, Wz = f3.w - p3.vz;  // water relative to the foil

@@ -86,6 +86,8 @@ std::vector<ParamInfo> build_table() {
   coef("foil_force_midchord", 0.0, 1.0, "direction of the foils' lift and drag: the 3/4-chord flow (0, sessions 1-15) or the mid-chord flow (1, energy-consistent: the default since session 17, and the shipped calibration's)", [](Coefficients& c) -> double& { return c.foil_force_midchord; });
   // Not a later switch since session 17: its default (1) is not the model of the files that
   // omit it (sessions 1-15 wrote none and meant 0), so a file without it is warned about.
+  t.back().omitted_note = "coef.foil_force_midchord defaults to 1 (mid-chord force direction) since session 17, and a "
+                          "file written before session 16 was fitted with 0: add foil_force_midchord = 0 under [coef] to run it so";
   coef("foil_force_attached_only", 0.0, 1.0, "experimental: turn only the attached part of the foil force to the mid-chord flow (weight of the static separation point; 0 = off)", [](Coefficients& c) -> double& { return c.foil_force_attached_only; });
   t.back().later_switch = true;
   coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, 1 = on)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });

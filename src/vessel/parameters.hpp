@@ -29,6 +29,9 @@ struct ParamInfo {
   /// warning) and a sweep's fingerprint leaves it out at 0 (older sweeps still resume). A switch
   /// whose default is not 0 (coef.foil_force_midchord since session 17) is not one.
   bool later_switch = false;
+  /// Added to the partial-file warning when a file omits this parameter (empty: nothing), for a
+  /// default whose meaning changed (coef.foil_force_midchord).
+  std::string omitted_note = {};
 };
 
 /// All parameters, in a fixed order (hull, foil1, foil2, coefficients).

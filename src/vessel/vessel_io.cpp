@@ -1,7 +1,5 @@
 #include "vessel/vessel_io.hpp"
 
-#include <algorithm>
-
 #include "io/format.hpp"
 
 #include <cmath>
@@ -95,15 +93,12 @@ std::string partial_file_warning(const std::string& path, bool coefficients_file
   std::string names;
   for (std::size_t i = 0; i < unset.size() && i < 4; ++i) names += (i ? ", " : "") + unset[i];
   if (unset.size() > 4) names += ", ...";
-  // The one default that changed meaning (vessel.hpp Coefficients::foil_force_midchord): a file
-  // from before session 16 lacks it and was fitted with 0.
-  const bool midchord = std::find(unset.begin(), unset.end(), "coef.foil_force_midchord") != unset.end();
+  std::string notes;  // what the registry says about omitting a parameter whose default changed
+  for (const std::string& name : unset)
+    if (const ParamInfo* p = find_parameter(name); p && !p->omitted_note.empty()) notes += "; " + p->omitted_note;
   return "warning: " + path + " does not set " + std::to_string(unset.size()) +
          (coefficients_file ? " coefficient" : " vessel parameter") + (unset.size() == 1 ? "" : "s") +
-         " (" + names + "): built-in defaults used" +
-         (midchord ? "; coef.foil_force_midchord defaults to 1 (mid-chord force direction) since session 17, and a "
-                     "file written before session 16 was fitted with 0: add foil_force_midchord = 0 under [coef] to run it so"
-                   : "");
+         " (" + names + "): built-in defaults used" + notes;
 }
 
 void write_vessel_file(const std::string& path, const Vessel& v, const std::string& header) {

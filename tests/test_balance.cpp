@@ -93,7 +93,8 @@ TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
 }
 
 // Consistency of the force bookkeeping: at 0.25 m / 8 m the towed balance point lies just above
-// the self-propelled speed (session 16: 0.737 against 0.705 m/s, 4.4 %; the free boat's surge
+// the self-propelled speed (session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
+// 0.705 m/s, 4.4 %; the free boat's surge
 // oscillation changes its mean forces at one mean speed, README "balance"; until session 15 the
 // two agreed within 1 %). A sign or bookkeeping error in T_S or R_hull (towed, free, or only one
 // of them) moves it by far more or removes it.
@@ -146,7 +147,8 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(j["points"][0]["status"], "ok");
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
-  // The forecast (0.705 m/s) is 4.4 % below the towed equilibrium (0.737), outside the 3 % match.
+  // The forecast (0.675 m/s) is 3.4 % below the towed equilibrium (0.699), outside the 3 % match
+  // (session 18; 0.705 against 0.737 m/s in session 17).
   EXPECT_FALSE(j["forecast_at_stable_equilibrium"].get<bool>());
   EXPECT_TRUE(j["equilibria"][0]["released_velocity_mps"].is_number());
   ASSERT_EQ(j["stable_free_speeds_mps"].size(), 1u);  // one stable free speed at 0.25 m / 8 m
@@ -154,11 +156,11 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
   // Comment, header, 4 rows, then one '# equilibrium' line per equilibrium.
   ASSERT_EQ(ls.size(), 6u + j["equilibria"].size());
-  // The equilibrium lies among the towed speeds (0.737 m/s with the session-16 fit).
+  // The equilibrium lies among the towed speeds (0.699 m/s with the session-18 fit).
   ASSERT_EQ(ls[6].rfind("# equilibrium 0.", 0), 0u) << ls[6];
   const double v_eq = std::stod(ls[6].substr(std::string("# equilibrium ").size()));
-  EXPECT_GT(v_eq, 0.7);
-  EXPECT_LT(v_eq, 0.8);
+  EXPECT_GT(v_eq, 0.65);
+  EXPECT_LT(v_eq, 0.75);
   EXPECT_NE(ls[6].find(" m/s stable slope -"), std::string::npos) << ls[6];
   EXPECT_EQ(ls[0].rfind("# wavecat balance: H=0.25 m, lambda=8 m, heading=head, theory=airy, depth=10 m, "
                         "dt=0.025 s, duration=360 s", 0), 0u) << ls[0];

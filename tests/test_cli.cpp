@@ -281,14 +281,16 @@ TEST(Cli, TowedForecastIsLabelledAndReportsTheNetForceWithoutASpeedBand) {
 TEST(Cli, AForecastSaysWhenAFoilSwingsPastItsStops) {
   const Result steep = wavecat("forecast --wave-height 0.4 --wavelength 4 --no-band");
   ASSERT_EQ(steep.status, 0) << steep.err;
-  const std::string lead = "note: foil #2 swung ";
+  // Session 18's fit: the bow pair swings to +38.5 deg there (the stern pair to -34.4 deg, inside
+  // its stops; until session 17 the stern pair reached -47 deg).
+  const std::string lead = "note: foil #1 swung ";
   const std::size_t at = steep.out.find(lead);
   ASSERT_NE(at, std::string::npos) << steep.out;
   EXPECT_NE(steep.out.find("past its 35 deg stops"), std::string::npos) << steep.out;
-  // The overshoot is the larger of the two sides beyond 35 deg (here the negative one, -47 deg).
+  // The overshoot is the larger of the two sides beyond 35 deg (here the positive one).
   const nlohmann::json j = nlohmann::json::parse(wavecat("forecast --wave-height 0.4 --wavelength 4 --no-band --json").out);
-  const double lo = j["foil2_angle_min_deg"].get<double>(), hi = j["foil2_angle_max_deg"].get<double>();
-  EXPECT_LT(lo, -40.0);
+  const double lo = j["foil1_angle_min_deg"].get<double>(), hi = j["foil1_angle_max_deg"].get<double>();
+  EXPECT_GT(hi, 37.0);
   EXPECT_NEAR(std::stod(steep.out.substr(at + lead.size())), std::max(hi, -lo) - 35.0, 0.051);  // printed to 3 digits
   const Result ref = wavecat("forecast --wave-height 0.25 --wavelength 8 --no-band");
   ASSERT_EQ(ref.status, 0) << ref.err;
@@ -977,10 +979,14 @@ TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {
 // Reference: the session-13 input audit: towed at 10 m/s the carriage (a 30 /s speed spring)
 // held 9.757 m/s, 2.4 % low, with the forces of that speed printed under the 10 m/s heading and
 // no word. The note now says so; at the paper's 0.5 m/s the lag is ~1 mm/s and nothing is said.
+// Session 18: with the hull's forward-speed terms the towed hull capsizes above ~7 m/s (Fn > 1.1
+// on the 4 m hull: the slender-body Munk moment U^2 (a33 ...) beats the hydrostatic pitch
+// restoring, and strip theory has no planing lift; the run says it diverged), so the fast tow is
+// 5 m/s (Fn 0.8), where the carriage holds 4.929 m/s, 1.4 % low.
 TEST(Cli, ATowedForecastOffItsSetSpeedSaysSo) {
-  const Result fast = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 10 --no-band");
+  const Result fast = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 5 --no-band");
   ASSERT_EQ(fast.status, 0) << fast.err;
-  EXPECT_NE(fast.out.find("note: the carriage held 9.7"), std::string::npos) << fast.out;
+  EXPECT_NE(fast.out.find("note: the carriage held 4.9"), std::string::npos) << fast.out;
   const Result slow = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 0.5 --no-band");
   ASSERT_EQ(slow.status, 0) << slow.err;
   EXPECT_EQ(slow.out.find("the carriage held"), std::string::npos) << slow.out;

@@ -462,20 +462,19 @@ TEST(ForecastStillWater, NoWavesMeansNoThrust) {
   EXPECT_LT(std::abs(r.summary.velocity_mean), 1e-6);
 }
 
-// Steep short waves (H = 0.4 m, lambda = 5 m, H/lambda = 0.08, well below breaking at 1/7) drive
-// the foils onto their stops every period. Without sub-stepping, RK4 threw the foil through its
-// 2000 N m/rad stop at the forecast's former 0.125 s start-up step ("diverged"), and at 0.05 s it
-// ran but gave 0.062 m/s, 23 % low; the simulator sub-steps contact at <= 0.025 s, so a run at
-// 0.05 s (the default step up to session 9, and any --dt above 0.025 s) splits its steps there,
-// and the default 0.025 s step needs no split.
+// Steep short waves drive the foils onto their stops every period. Without sub-stepping, RK4
+// threw the foil through its 2000 N m/rad stop at the forecast's former 0.125 s start-up step
+// ("diverged"), and at 0.05 s it ran but gave a speed 23 % low (0.4 m / 5 m, session 9); the
+// simulator sub-steps contact at <= 0.025 s, so a run at 0.05 s (the default step up to session
+// 9, and any --dt above 0.025 s) splits its steps there, and the default 0.025 s step needs no
+// split. Case: H = 0.4 m, lambda = 4 m (H/lambda = 0.1, below breaking at 1/7), where the bow
+// pair of session 18's fit swings to 38.5 deg, past its 35 deg stops (until session 17 the case
+// was 0.4 m / 5 m, whose foils now stay inside +-31 deg).
 // Reference: the same case run from rest at 0.0125 s, where the contact is resolved without
-// sub-stepping. 10 %: the speed in this case never settles; its 20 s window means wander
-// between 0.110 and 0.121 m/s (+-5 % about 0.115 m/s, a 600 s run at 0.0125 s, measured in
-// session 10), so two runs' last-window means can differ by up to ~10 % (0.1102 / 0.1073 /
-// 0.1150 m/s at 0.025 / 0.05 / 0.0125 s, measured), while a mishandled contact changes the
-// speed by tens of per cent or diverges (0.062 m/s without sub-steps, above).
+// sub-stepping. Measured in session 18: 0.5173 / 0.5210 / 0.5172 m/s at 0.025 / 0.05 / 0.0125 s,
+// all steady; 3 %: a mishandled contact changes the speed by tens of per cent or diverges.
 TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
-  CaseSpec cs = default_case(0.4, 5.0);
+  CaseSpec cs = default_case(0.4, 4.0);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
   const Summary def = forecast(cs).summary;
   CaseSpec coarse = cs;
@@ -485,12 +484,13 @@ TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
   cs.run.dt = 0.0125;
   cs.warm_start = false;
   const Summary fine = forecast(cs).summary;
-  std::cout << "[measured] 0.4 m / 5 m: V_C " << def.velocity_mean << " m/s (default step), "
+  std::cout << "[measured] 0.4 m / 4 m: V_C " << def.velocity_mean << " m/s (default step), "
             << c.velocity_mean << " m/s (0.05 s, " << c.stop_substepped_steps
             << " sub-stepped steps), " << fine.velocity_mean << " m/s (0.0125 s)\n";
-  EXPECT_GT(fine.velocity_mean, 0.05);
-  EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.10);
-  EXPECT_LT(std::abs(c.velocity_mean / fine.velocity_mean - 1.0), 0.10);
+  EXPECT_GT(std::max(std::abs(def.foil_angle_max[0]), std::abs(def.foil_angle_min[0])), 35.0 * M_PI / 180.0);
+  EXPECT_GT(fine.velocity_mean, 0.3);
+  EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.03);
+  EXPECT_LT(std::abs(c.velocity_mean / fine.velocity_mean - 1.0), 0.03);
 }
 
 // The reported hull resistance is the sum of its parts: friction + wave making + added

@@ -15,8 +15,8 @@ namespace {
 // 89.0 (its fitted coefficients below, from its REPORT), fitted 0.25 m / 8 m with a 300 s window
 // of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
 // metastable (that set was fitted with the 3/4-chord force direction, set below: the built-in
-// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.7056 m/s,
-// calibration/REPORT.md, session 17; 0.7058 in session 16) is steady well inside both runs and must not be flagged, at
+// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6764 m/s,
+// forecast 0.6747, calibration/REPORT.md, session 18; 0.7056 in session 17) is steady well inside both runs and must not be flagged, at
 // dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   Vessel v;
@@ -43,11 +43,11 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
 
   Coefficients shipped = c;
   load_parameter_file(default_coefficients_path(), true, v, shipped);
-  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.7056}, e, 2);
+  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.6764}, e, 2);
   ASSERT_EQ(good.size(), 1u);
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
-  EXPECT_NEAR(good[0].forecast, 0.7056, 0.005);
+  EXPECT_NEAR(good[0].forecast, 0.6747, 0.005);
   const std::string md = fit_consistency_markdown(good, e.dt);
   EXPECT_NE(md.find("**0 metastable, 0 step-sensitive of 1 cells.**"), std::string::npos) << md;
   EXPECT_NE(fit_consistency_markdown(bad, e.dt).find("| metastable"), std::string::npos);

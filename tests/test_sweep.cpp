@@ -392,7 +392,7 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
     // the same files and options). Session 14 regenerated the calibration, and d2de896 can no
     // longer read today's coefficient file (it has coefficients that build does not know), so the
     // value is now this code's for the new file (sessions 14 and 15 did not touch the
-    // fingerprint function; sessions 15, 16 and 17 regenerated the calibration again); what the pin guards from here is that the function does not change, which
+    // fingerprint function; sessions 15, 16, 17 and 18 regenerated the calibration again); what the pin guards from here is that the function does not change, which
     // would orphan every partial sweep file.
     {
       SweepSpec spec;
@@ -410,7 +410,7 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       const std::string now = sweep_fingerprint(spec, expand_cases(spec));
       EXPECT_NE(ls[0].find("[fingerprint " + now + "]"), std::string::npos) << ls[0] << " / " << now;
       spec.base.run.steady_tolerance = 3e-3;
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "721af6029361da12");
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "76cdfc85a98be8d3");
     }
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);

@@ -78,16 +78,17 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   bool all = true;
   for (const auto& c : j["checks"]) all = all && c["pass"].get<bool>();
   EXPECT_EQ(all, pass);
-  // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 16 after
-  // the foils' force direction was corrected and the vortex lift went into the fit, fit and runs
-  // at the 0.025 s step: CFD V_C 10.3 %, tank V_C 3.0 %, T_S 45.9 %, R_hull 33.7 %; the same to
-  // 0.02 points after session 17's Michell-grid refit; session 15:
+  // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 18 with
+  // the hull's forward-speed terms of strip theory in the fit, fit and runs at the 0.025 s step:
+  // CFD V_C 8.8 %, tank V_C 4.1 %, T_S 55.4 %, R_hull 33.7 %; session 16 after the foils' force
+  // direction was corrected and the vortex lift went into the fit, and session 17:
+  // 10.3 / 3.0 / 45.9 / 33.7 %; session 15:
   // 11.1 / 11.9 / 50.9 / 30.0 %; session 14: 10.5 / 11.2 / 50.3 / 30.2 %; sessions 10-13:
   // 10.7 / 11.7 / 49.4 / 30.7 %):
   // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
-      {"cfd_velocity", 0.1033}, {"tank_velocity", 0.0299}, {"cfd_thrust", 0.4593}, {"cfd_resistance", 0.3375}};
+      {"cfd_velocity", 0.0876}, {"tank_velocity", 0.0413}, {"cfd_thrust", 0.5539}, {"cfd_resistance", 0.3370}};
   for (const auto& f : fit)
     EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.
@@ -262,7 +263,7 @@ TEST(Forecast, VelocityStdFromTheCoefficientCovariance) {
 TEST(Validate, VariantsAreComparedSideBySide) {
   const Result r = wavecat("validate --variants");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
-  for (const char* name : {"shipped (LEV lift, mid-chord force)", "unsteady lift (Wagner/Jones)",
+  for (const char* name : {"shipped (LEV lift, mid-chord force, STF hull)", "unsteady lift (Wagner/Jones)",
                            "no empirical added resistance", "no Gerritsma-Beukelman added resistance",
                            "no Michell wave making", "spanwise stall spread 5 deg (low-AR stall)",
                            "no vortex lift (quasi-steady stall)", "lift/drag on the 3/4-chord flow (<= s15)"})
@@ -273,34 +274,36 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     if (p == std::string::npos) return -1.0;
     return std::stod(r.out.substr(p + name.size()));
   };
-  // The shipped row is the main report's figure (calibration/REPORT.md: 10.3 %, session 16).
-  EXPECT_NEAR(cfd_err("shipped (LEV lift, mid-chord force)"), 10.3, 1.0);
-  // Switching off either fitted added-resistance term must make the speeds much worse: the fit
-  // put them there for a reason (measured 33.4 % and 61.2 % in session 16; a variant switch that
-  // silently did nothing would leave the shipped 10.3 %).
+  // The shipped row is the main report's figure (calibration/REPORT.md: 8.8 %, session 18).
+  EXPECT_NEAR(cfd_err("shipped (LEV lift, mid-chord force, STF hull)"), 8.8, 1.0);
+  // Switching off the fitted empirical added resistance must make the speeds much worse: the fit
+  // put it there for a reason (69.6 % in session 18; a variant switch that silently did nothing
+  // would leave the shipped 8.8 %). The Gerritsma-Beukelman term is small in this fit (its
+  // factor 0.14, against 3.2 in session 17): without it 10.0 % (session 18), pinned tightly
+  // enough that a switch doing nothing (8.8 %) fails.
   EXPECT_GT(cfd_err("no empirical added resistance"), 25.0);
-  EXPECT_GT(cfd_err("no Gerritsma-Beukelman added resistance"), 40.0);
-  // The Michell wave making is ~0.1 N of ~40 N at these speeds: a small change either way.
-  EXPECT_NEAR(cfd_err("no Michell wave making"), 10.4, 1.0);  // session 16
-  // Session 16, the two pieces of the shipped model structure switched back: without the vortex
-  // lift the stalled start-up is back (15.9 %), and the 3/4-chord force direction of sessions
-  // 1-15 adds its spurious chordwise thrust to this fit (60.3 %; README, "The foils' lift
-  // direction"). The unsteady and stall variants, not refitted (Wagner/Jones 72.2 %, dynamic
-  // stall on top of the vortex lift 10.5 %, the stall spread 30.2 %): pinned to +-3 points, so a
-  // change in the Wagner/Jones states, the separation lag or the stall spread is seen here.
-  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 15.9, 3.0);
-  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 60.3, 3.0);
-  // Session 17: the hull's forward-speed terms (Salvesen-Tuck-Faltinsen, with B55's U^2 B33 /
-  // omega^2 pitch damping) at the shipped coefficients, fitted without them: the boat sails
-  // 25-35 % faster (30.1 %); refitted they are variants O and P below.
-  EXPECT_NEAR(cfd_err("hull forward-speed terms (STF)"), 30.1, 3.0);
-  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 72.2, 3.0);
-  EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 10.5, 3.0);
-  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.2, 3.0);
-  // The tandem wake at the shipped coefficients (fitted without it): 36.7 % in session 17 after the
-  // Michell grid's refit (39.6 % in session 16, 39.2 % in session 15; its runs are chaotic with
-  // the mid-chord direction, README "Variants", so it moves more than the others).
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 36.7, 3.0);
+  EXPECT_NEAR(cfd_err("no Gerritsma-Beukelman added resistance"), 10.0, 0.5);
+  // The Michell wave making is ~0.1 N of ~30 N at these speeds: a small change either way.
+  EXPECT_NEAR(cfd_err("no Michell wave making"), 9.1, 1.0);  // session 18
+  // The pieces of the shipped model structure switched back, measured in session 18: without the
+  // vortex lift (session 16) the stalled start-up is back (14.3 %), the 3/4-chord force direction
+  // of sessions 1-15 adds its spurious chordwise thrust to this fit (53.8 %; README, "The foils'
+  // lift direction"), and without the hull's forward-speed terms of strip theory (shipped since
+  // session 18, Salvesen-Tuck-Faltinsen with B55's U^2 B33 / omega^2) the boat of this fit is
+  // 20-30 % slower (26.0 %). The unsteady and stall variants, not refitted (Wagner/Jones 71.2 %,
+  // dynamic stall on top of the vortex lift 8.8 %, the stall spread 29.9 %): pinned to +-3
+  // points, so a change in the Wagner/Jones states, the separation lag or the stall spread is
+  // seen here.
+  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 14.3, 3.0);
+  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 53.8, 3.0);
+  EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 26.0, 3.0);
+  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 71.2, 3.0);
+  EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 8.8, 3.0);
+  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 29.9, 3.0);
+  // The tandem wake at the shipped coefficients (fitted without it): 29.7 % in session 18 (36.7 %
+  // in session 17, 39.6 % in session 16; its runs are chaotic with the mid-chord direction,
+  // README "Variants", so it moves more than the others).
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 29.7, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
   // per file), I025-L refitted in session 15 with the 3/4-chord force direction (their files set
   // coef.foil_force_midchord = 0): the stall spread refitted to 600 s runs is the one with better
@@ -331,12 +334,14 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(after("M_midchord_force", 0), 16.4, 1.5) << r.out;
   EXPECT_NEAR(after("M_midchord_force", 1), 17.5, 1.5) << r.out;
   // Session 16, experimental: only the attached part of the force on the mid-chord flow
-  // (variants/N_attached_only.toml): 11.7 % and 6.3 %, with the lift slope at a physical 0.81
+  // (variants/N_attached_only.toml): 12.0 % and 6.5 % (11.7 and 6.3 % before session 17's Michell
+  // grid), with the lift slope at a physical 0.81
   // but four flagged cells in its REPORT (not shipped).
-  EXPECT_NEAR(after("N_attached_only", 0), 11.7, 1.5) << r.out;
-  EXPECT_NEAR(after("N_attached_only", 1), 6.3, 1.5) << r.out;
+  EXPECT_NEAR(after("N_attached_only", 0), 12.0, 1.5) << r.out;
+  EXPECT_NEAR(after("N_attached_only", 1), 6.5, 1.5) << r.out;
   // Session 17: the forward-speed terms refitted, alone (variants/O_forward_speed.toml: 8.8 %,
-  // tank 4.1 %, cost 103.3 against the shipped 118.7) and with N's attached-only direction
+  // tank 4.1 %, cost 103.3 against session 17's shipped 118.7; the shipped set since session 18,
+  // so its row is the shipped row) and with N's attached-only direction
   // (variants/P_attached_forward_speed.toml: 9.9 %, tank 9.6 %, cost 84.1, lift slope 0.85).
   EXPECT_NEAR(after("O_forward_speed", 0), 8.8, 1.5) << r.out;
   EXPECT_NEAR(after("O_forward_speed", 1), 4.1, 1.5) << r.out;

@@ -63,14 +63,14 @@ struct Variant {
 };
 const std::vector<Variant>& model_variants() {
   static const std::vector<Variant> v = {
-      {"shipped (LEV lift, mid-chord force)", [](Coefficients&) {}},
+      {"shipped (LEV lift, mid-chord force, STF hull)", [](Coefficients&) {}},
       {"unsteady lift (Wagner/Jones)", [](Coefficients& c) { c.foil_unsteady = 1.0; }},
       {"dynamic stall (separation lag)", [](Coefficients& c) { c.foil_dynamic_stall = 1.0; }},
       {"no vortex lift (quasi-steady stall)", [](Coefficients& c) { c.foil_vortex_lift = 0.0; }},
       {"spanwise stall spread 5 deg (low-AR stall)", [](Coefficients& c) { c.foil_stall_spread = 5.0 * M_PI / 180.0; }},
       {"tandem wake (bow wake at the stern foils)", [](Coefficients& c) { c.foil_tandem_wake = 1.0; }},
       {"lift/drag on the 3/4-chord flow (<= s15)", [](Coefficients& c) { c.foil_force_midchord = 0.0; }},
-      {"hull forward-speed terms (STF)", [](Coefficients& c) { c.hull_forward_speed_terms = 1.0; }},
+      {"no hull forward-speed terms (<= s17)", [](Coefficients& c) { c.hull_forward_speed_terms = 0.0; }},
       {"no empirical added resistance", [](Coefficients& c) { c.added_resistance_empirical = 0.0; }},
       {"no Gerritsma-Beukelman added resistance", [](Coefficients& c) { c.added_resistance_motion = 0.0; }},
       {"no Michell wave making", [](Coefficients& c) { c.wave_making = 0.0; }},
@@ -236,7 +236,7 @@ int run_validate(const ValidateOptions& o) {
     char line[256];
     auto header = [&](const std::string& title) {
       std::string t = title;
-      std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", "variant", "CFD V_C", "tank V_C", "T_S", "R_hull", "trends");
+      std::snprintf(line, sizeof line, "  %-46s %9s %9s %9s %9s %7s\n", "variant", "CFD V_C", "tank V_C", "T_S", "R_hull", "trends");
       return t + line;
     };
     // One row: the four datasets' mean abs errors and the trend checks of a plain validation.
@@ -259,7 +259,7 @@ int run_validate(const ValidateOptions& o) {
       } catch (const std::exception& e) {
         trends = "diverged";
       }
-      std::snprintf(line, sizeof line, "  %-42s %9s %9s %9s %9s %7s\n", name.c_str(), cells[0].c_str(),
+      std::snprintf(line, sizeof line, "  %-46s %9s %9s %9s %9s %7s\n", name.c_str(), cells[0].c_str(),
                     cells[1].c_str(), cells[2].c_str(), cells[3].c_str(), trends.c_str());
       return std::string(line);
     };

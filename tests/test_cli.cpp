@@ -298,7 +298,7 @@ TEST(Cli, AForecastSaysWhenAFoilSwingsPastItsStops) {
 }
 
 // Reference: README "The uncalibrated model": with the built-in physical defaults the boat sails
-// at 1.936 m/s at 0.25 m / 8 m (CFD 0.69; the calibrated set 0.705; 1.870 m/s with the 3/4-chord
+// at 1.936 m/s at 0.25 m / 8 m (CFD 0.69; the calibrated set 0.675; 1.870 m/s with the 3/4-chord
 // force direction, the built-in default up to session 16; 1.83 m/s before the session-14 hull and
 // foil physics fixes). `--coefficients none` selects
 // those defaults without writing a file, and with no fit there is no band and no envelope.

@@ -341,12 +341,23 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(after("N_attached_only", 1), 6.5, 1.5) << r.out;
   // Session 17: the forward-speed terms refitted, alone (variants/O_forward_speed.toml: 8.8 %,
   // tank 4.1 %, cost 103.3 against session 17's shipped 118.7; the shipped set since session 18,
-  // so its row is the shipped row) and with N's attached-only direction
-  // (variants/P_attached_forward_speed.toml: 9.9 %, tank 9.6 %, cost 84.1, lift slope 0.85).
+  // so its row is the shipped row) and, refitted in session 18 from the shipped optimum, with N's
+  // attached-only direction (variants/P_attached_forward_speed.toml: 6.5 %, tank 7.1 %, cost
+  // 55.2, lift slope 0.83, one flagged cell; session 17's file: 9.9 / 9.6 %).
   EXPECT_NEAR(after("O_forward_speed", 0), 8.8, 1.5) << r.out;
   EXPECT_NEAR(after("O_forward_speed", 1), 4.1, 1.5) << r.out;
-  EXPECT_NEAR(after("P_attached_forward_speed", 0), 9.9, 1.5) << r.out;
-  EXPECT_NEAR(after("P_attached_forward_speed", 1), 9.6, 1.5) << r.out;
+  EXPECT_NEAR(after("P_attached_forward_speed", 0), 6.5, 1.5) << r.out;
+  EXPECT_NEAR(after("P_attached_forward_speed", 1), 7.1, 1.5) << r.out;
+  // Session 18: the foil variants refitted on the shipped structure from the shipped optimum
+  // (calibration/variants/README.md, "Session 18"): dynamic stall on top gains nothing (8.9 %,
+  // tank 3.6 %), the fitted stall spread (1.1 deg) fits worse (10.5 %, tank 5.3 %), and the
+  // tandem wake's chaotic runs fit far worse (28.3 %, tank 30.3 %; +-3 points, as chaotic runs
+  // move more with any change).
+  EXPECT_NEAR(after("Q_dynamic_stall", 0), 8.9, 1.5) << r.out;
+  EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 1.5) << r.out;
+  EXPECT_NEAR(after("R_stall_spread", 0), 10.5, 1.5) << r.out;
+  EXPECT_NEAR(after("R_stall_spread", 1), 5.3, 1.5) << r.out;
+  EXPECT_NEAR(after("S_tandem_wake", 0), 28.3, 3.0) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

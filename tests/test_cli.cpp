@@ -298,16 +298,17 @@ TEST(Cli, AForecastSaysWhenAFoilSwingsPastItsStops) {
 }
 
 // Reference: README "The uncalibrated model": with the built-in physical defaults the boat sails
-// at 1.936 m/s at 0.25 m / 8 m (CFD 0.69; the calibrated set 0.675; 1.870 m/s with the 3/4-chord
-// force direction, the built-in default up to session 16; 1.83 m/s before the session-14 hull and
-// foil physics fixes). `--coefficients none` selects
+// at 2.141 m/s at 0.25 m / 8 m (CFD 0.69; the calibrated set 0.675; 1.936 m/s without the hull's
+// forward-speed terms, the built-in default up to session 17; 1.870 m/s with the 3/4-chord force
+// direction, the built-in default up to session 16; 1.83 m/s before the session-14 hull and foil
+// physics fixes). `--coefficients none` selects
 // those defaults without writing a file, and with no fit there is no band and no envelope.
 TEST(Cli, CoefficientsNoneRunsTheUncalibratedModel) {
   const Result r = wavecat("forecast --wave-height 0.25 --wavelength 8 --coefficients none --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");  // no partial-file warning: no file was read
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_NEAR(j["velocity_mean_mps"].get<double>(), 1.936, 0.02);
+  EXPECT_NEAR(j["velocity_mean_mps"].get<double>(), 2.141, 0.02);
   EXPECT_TRUE(j["velocity_std_mps"].is_null());
   EXPECT_TRUE(j["in_calibration_range"].is_null());
   const nlohmann::json cal = nlohmann::json::parse(wavecat("forecast --wave-height 0.25 --wavelength 8 --json --no-band").out);

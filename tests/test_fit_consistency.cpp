@@ -32,6 +32,7 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   rejected.foil_lift_slope = 0.9203133500955234;
   rejected.hinge_stiffness = 0.90491212763986295;
   rejected.foil_force_midchord = 0.0;  // the direction it was fitted with (session 15)
+  rejected.hull_forward_speed_terms = 0.0;  // and without the forward-speed terms (default 1 since session 18)
   EvalOptions e;  // the fit's run options: dt 0.025 s (calibration.toml [run])
   e.dt = 0.025;
   const auto bad = fit_consistency(v, rejected, {{0.25, 8.0}}, {0.6821}, e, 2);

@@ -385,13 +385,16 @@ TEST(ParameterFiles, EmptyFileIsRefusedAndPartialFileListsWhatItLeavesUnset) {
   EXPECT_DOUBLE_EQ(c.form_factor, 0.3);
   std::size_t n_coef = 0;
   for (const auto& p : parameter_table()) n_coef += p.kind == ParamKind::Coefficient;
-  EXPECT_EQ(unset.size(), n_coef - 5);  // neither form_factor (set) nor foil_vortex_lift, foil_tandem_wake, foil_force_attached_only, hull_forward_speed_terms (newer switches, default 0 = the model before them)
-  // foil_force_midchord's default is 1 since session 17, while the files that omit it (written up
-  // to session 15) meant 0: such a file must be told that it keeps the new default.
+  EXPECT_EQ(unset.size(), n_coef - 4);  // neither form_factor (set) nor foil_vortex_lift, foil_tandem_wake, foil_force_attached_only (newer switches, default 0 = the model before them)
+  // foil_force_midchord's default is 1 since session 17 and hull_forward_speed_terms' since
+  // session 18, while the files that omit them (written before) meant 0: such a file must be told
+  // that it keeps the new defaults, and how to run it as fitted.
   EXPECT_EQ(std::count(unset.begin(), unset.end(), "coef.foil_force_midchord"), 1);
+  EXPECT_EQ(std::count(unset.begin(), unset.end(), "coef.hull_forward_speed_terms"), 1);
   EXPECT_NE(partial_file_warning(part, true, unset).find("add foil_force_midchord = 0 under [coef]"), std::string::npos);
+  EXPECT_NE(partial_file_warning(part, true, unset).find("add hull_forward_speed_terms = 0 under [coef]"), std::string::npos);
   EXPECT_EQ(std::count(unset.begin(), unset.end(), "coef.form_factor"), 0);
-  EXPECT_NE(partial_file_warning(part, true, unset).find("does not set " + std::to_string(n_coef - 5) + " coefficients"),
+  EXPECT_NE(partial_file_warning(part, true, unset).find("does not set " + std::to_string(n_coef - 4) + " coefficients"),
             std::string::npos);
   std::filesystem::remove_all(dir);
 }

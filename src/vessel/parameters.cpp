@@ -90,8 +90,11 @@ std::vector<ParamInfo> build_table() {
                           "file written before session 16 was fitted with 0: add foil_force_midchord = 0 under [coef] to run it so";
   coef("foil_force_attached_only", 0.0, 1.0, "experimental: turn only the attached part of the foil force to the mid-chord flow (weight of the static separation point; 0 = off)", [](Coefficients& c) -> double& { return c.foil_force_attached_only; });
   t.back().later_switch = true;
-  coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, 1 = on)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });
-  t.back().later_switch = true;
+  coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, sessions 1-17; 1 = on, the default since session 18, and the shipped calibration's)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });
+  // Not a later switch since session 18, for the reason of coef.foil_force_midchord above: files
+  // of sessions 1-16 omit it and meant 0.
+  t.back().omitted_note = "coef.hull_forward_speed_terms defaults to 1 (the hull's forward-speed terms on) since session 18, "
+                          "and a file written before session 17 was fitted without them: add hull_forward_speed_terms = 0 under [coef] to run it so";
   return t;
 }
 

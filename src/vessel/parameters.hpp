@@ -27,10 +27,11 @@ struct ParamInfo {
   /// A model switch added after coefficients files and sweeps were first written (session 8)
   /// whose built-in default 0 is the model from before, so a file may omit it (no partial-file
   /// warning) and a sweep's fingerprint leaves it out at 0 (older sweeps still resume). A switch
-  /// whose default is not 0 (coef.foil_force_midchord since session 17) is not one.
+  /// whose default is not 0 (coef.foil_force_midchord since session 17, coef.hull_forward_speed_terms since
+  /// session 18) is not one.
   bool later_switch = false;
   /// Added to the partial-file warning when a file omits this parameter (empty: nothing), for a
-  /// default whose meaning changed (coef.foil_force_midchord).
+  /// default whose meaning changed (coef.foil_force_midchord, coef.hull_forward_speed_terms).
   std::string omitted_note = {};
 };
 

@@ -115,12 +115,14 @@ struct Coefficients {
   /// circulatory_force attached_weight); 0 = off, the shipped set, -
   double foil_force_attached_only = 0.0;
   /// Forward-speed terms of strip theory (Salvesen, Tuck & Faltinsen 1970; hydro/hull_strips.hpp
-  /// StripMotion::forward_speed): 0 = off (sessions 1-16), 1 = on. Each section's force is the
+  /// StripMotion::forward_speed): 0 = off (sessions 1-17), 1 = on (the built-in default and the
+  /// shipped calibration since session 18; a file that omits the key gets the partial-file
+  /// warning, parameters.hpp omitted_note). Each section's force is the
   /// rate of change of the momentum of an earth-fixed slab of water the hull passes through,
   /// d/dt - U d/dx, which adds U times the integral of (a33 w_r + b33 s_r) to the pitch moment
   /// (STF's B53 = -U A33, A53 = U B33 / omega_e^2) and the slab's relative velocity U tan(theta)
   /// to every strip (B35 = +U A33, A35 = -U B33 / omega_e^2), -
-  double hull_forward_speed_terms = 0.0;
+  double hull_forward_speed_terms = 1.0;
 };
 
 }  // namespace wavecat

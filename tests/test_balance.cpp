@@ -148,7 +148,9 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
   // The forecast (0.675 m/s) is 3.4 % below the towed equilibrium (0.699), outside the 3 % match
-  // (session 18; 0.705 against 0.737 m/s in session 17).
+  // (session 18; 0.705 against 0.737 m/s in session 17). The margin is 0.4 points: a model change
+  // that moves either speed by ~0.4 % flips this flag, which then says the two now match (re-check
+  // the numbers; the bookkeeping test above is the one that guards the forces).
   EXPECT_FALSE(j["forecast_at_stable_equilibrium"].get<bool>());
   EXPECT_TRUE(j["equilibria"][0]["released_velocity_mps"].is_number());
   ASSERT_EQ(j["stable_free_speeds_mps"].size(), 1u);  // one stable free speed at 0.25 m / 8 m

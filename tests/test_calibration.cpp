@@ -331,6 +331,29 @@ TEST(Calibration, ShippedConfigurationLoads) {
   }
   for (const char* d : {"cfd_velocity", "cfd_thrust", "cfd_resistance", "tank_velocity"})
     EXPECT_GT(cfg.datasets.at(d).sigma_rel, 0.0);
+  EXPECT_TRUE(cfg.omitted_notes.empty());  // it sets every switch whose default changed
+}
+
+// Reference: the session-18 review. The built-in default of coef.hull_forward_speed_terms became 1
+// (and of coef.foil_force_midchord in session 17), so a declaration written before, whose [model]
+// does not name the switch, would fit the new model without a word: the loader says so, once per
+// switch, naming the key and how to keep the old model; a declaration that fixes or fits it
+// (every bundled one) is not warned.
+TEST(Calibration, ADeclarationThatOmitsASwitchWhoseDefaultChangedIsWarned) {
+  const std::string p = temp_path("old_cfg.toml");
+  write_text(p, "[model]\nfoil_force_midchord = 1.0\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0.0\nupper = 2.0\n");
+  const CalibrationConfig old = load_calibration_config(p);
+  ASSERT_EQ(old.omitted_notes.size(), 1u);
+  EXPECT_NE(old.omitted_notes[0].find("hull_forward_speed_terms is neither fixed under [model] nor fitted"), std::string::npos)
+      << old.omitted_notes[0];
+  EXPECT_NE(old.omitted_notes[0].find("built-in default 1"), std::string::npos) << old.omitted_notes[0];
+  EXPECT_NE(old.omitted_notes[0].find("hull_forward_speed_terms = 0.0 under [model]"), std::string::npos);
+  write_text(p, "[[parameter]]\nname = \"coef.form_factor\"\nlower = 0.0\nupper = 2.0\n");
+  EXPECT_EQ(load_calibration_config(p).omitted_notes.size(), 2u);  // both switches
+  for (const auto& e : std::filesystem::directory_iterator(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants"))
+    if (e.path().extension() == ".toml")
+      EXPECT_TRUE(load_calibration_config(e.path().string()).omitted_notes.empty()) << e.path();
+  std::remove(p.c_str());
 }
 
 /// Expects `f` to throw std::runtime_error whose one-line message starts with `prefix`.

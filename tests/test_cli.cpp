@@ -980,10 +980,11 @@ TEST(Cli, DefaultInputsAreProtectedAndInPlaceUpdatesAllowed) {
 // Reference: the session-13 input audit: towed at 10 m/s the carriage (a 30 /s speed spring)
 // held 9.757 m/s, 2.4 % low, with the forces of that speed printed under the 10 m/s heading and
 // no word. The note now says so; at the paper's 0.5 m/s the lag is ~1 mm/s and nothing is said.
-// Session 18: with the hull's forward-speed terms the towed hull capsizes above ~7 m/s (Fn > 1.1
-// on the 4 m hull: the slender-body Munk moment U^2 (a33 ...) beats the hydrostatic pitch
-// restoring, and strip theory has no planing lift; the run says it diverged), so the fast tow is
-// 5 m/s (Fn 0.8), where the carriage holds 4.929 m/s, 1.4 % low.
+// Session 18: with the hull's forward-speed terms the hull towed in these waves diverges above
+// ~7 m/s (Fn > 1.1 on the 4 m hull: their pitch moment U^2 a33 tan(theta), a negative pitch
+// stiffness, beats the hydrostatic one at ~7.5 m/s, and strip theory has no planing lift; the run
+// says it diverged; calibration/README.md, "Session 18"), so the fast tow is 5 m/s (Fn 0.8),
+// where the carriage holds 4.929 m/s, 1.4 % low.
 TEST(Cli, ATowedForecastOffItsSetSpeedSaysSo) {
   const Result fast = wavecat("forecast --wave-height 0.25 --wavelength 8 --tow-speed 5 --no-band");
   ASSERT_EQ(fast.status, 0) << fast.err;

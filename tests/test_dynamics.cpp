@@ -355,7 +355,8 @@ TEST(ForecastDeterminism, IdenticalRunsGiveBitIdenticalSummaries) {
 // 60..120 s the test failed: the two steps' transients differed by 0.52 %. The requirement is
 // about the self-propelled speed, not the acceleration, so the window was moved past it to make
 // the test measure that again: 0.0007 % at 120..180 s, and the forecasts' own answers, below,
-// differ by 0.05 %.)
+// differ by 0.05 %. Since session 18 the built-in boat has the hull's forward-speed terms and
+// sails at 2.14 m/s; the window still lies past its acceleration and the test holds.)
 TEST(ForecastConvergence, SpeedChangesLessThanHalfPercentWhenTheDefaultStepIsHalved) {
   const double d = RunOptions{}.dt;
   auto window_speed = [](double dt) {
@@ -450,8 +451,8 @@ TEST(ForecastConvergence, ShippedCoefficientsMeetTheBudgetOnAllSixteenPaperCells
 }
 
 // Reference: without waves there is nothing to flap the foils (rest state is an exact
-// equilibrium), so the period-mean foil thrust must vanish; 1e-6 N is ~1e-7 of the ~47 N thrust
-// in 0.25 m waves.
+// equilibrium), so the period-mean foil thrust must vanish; 1e-6 N is ~1e-8 of the built-in
+// boat's 77 N thrust in 0.25 m waves (session 18).
 TEST(ForecastStillWater, NoWavesMeansNoThrust) {
   const ForecastResult r = forecast(default_case(0.0, 8.0));
   std::cout << "[measured] still water: T_S = " << r.summary.thrust_total_mean << " N, V = "
@@ -496,8 +497,8 @@ TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
 // The reported hull resistance is the sum of its parts: friction + wave making + added
 // resistance in waves - the Froude-Krylov surge force + the surge added-mass reaction, whose mean
 // vanishes at a steady speed. Checked on the steady window of the shipped model at 0.25 m / 8 m
-// (measured: 22.739 + 0.343 + 26.131 - 0.862 = 48.351 N against 48.351 N; the tolerance,
-// 0.02 N, is far below the smallest part, so leaving out any of them fails).
+// (measured in session 18: 15.689 + 0.153 + 15.913 - 0.628 = 31.127 N against 31.130 N; the
+// tolerance, 0.02 N, is below the smallest part, so leaving out any of them fails).
 TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
   CaseSpec cs = default_case(0.25, 8.0);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
@@ -516,8 +517,9 @@ TEST(HullResistance, PartsAddUpToTheReportedMeanAtSteadySpeed) {
 // c / I_hinge, which at the default 0.05 s step (0.08 s in the start-up) is beyond RK4's real-axis
 // stability limit: before session 6 the run diverged within 0.3 s ("foil1 hinge angle 84 deg:
 // through its stop") while at 0.01 s it sailed at 0.772 m/s. The simulator now splits every step
-// so that the hinge rate x substep <= 1. Reference: the same case at 0.01 s (measured 0.77222
-// against 0.77220 m/s at the default step); 0.5 % is the time-step budget of the forecast.
+// so that the hinge rate x substep <= 1. Reference: the same case at 0.01 s (measured 0.65078
+// against 0.65101 m/s at the default step in session 18; 0.77222 / 0.77220 in session 6's
+// model); 0.5 % is the time-step budget of the forecast.
 TEST(ForecastStiffHinge, StiffDamperRunsAtTheDefaultStepAndMatchesASmallStep) {
   auto v = [](double dt) {
     CaseSpec cs = default_case(0.2, 8.0);

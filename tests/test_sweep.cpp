@@ -411,6 +411,15 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       EXPECT_NE(ls[0].find("[fingerprint " + now + "]"), std::string::npos) << ls[0] << " / " << now;
       spec.base.run.steady_tolerance = 3e-3;
       EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "76cdfc85a98be8d3");
+      // A sweep of session 17 with the hull's forward-speed terms off (then a later switch, left
+      // out of the fingerprint at 0; the built-in default is 1 since session 18) still resumes:
+      // the same spec with variant N's coefficients (hull_forward_speed_terms = 0) has the
+      // fingerprint the session-17 build gave it (39b1981dc3f6a011, measured on commit 3203f93
+      // with that session's N file, which had no such key).
+      load_parameter_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants/fitted/N_attached_only.toml", true,
+                          spec.base.vessel, spec.base.coef);
+      ASSERT_EQ(spec.base.coef.hull_forward_speed_terms, 0.0);
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "39b1981dc3f6a011");
     }
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);

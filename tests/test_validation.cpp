@@ -69,6 +69,31 @@ TEST(Validate, FailsWithABadCoefficientFile) {
   std::remove(bad.c_str());
 }
 
+// `--holdout tank` fits on the CFD tables alone and predicts the six tank points. Reference: the
+// session-18 review: from the shipped declaration's starts (the all-data optimum) that fit finds
+// no descent step, so its "prediction" is the in-sample value, which the output must say; when
+// the fit did not move, the held-out errors equal the in-sample ones exactly (an invariant, not
+// a pin), and when it moved they differ.
+TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
+  const Result r = wavecat("validate --holdout tank --json --threads 2");
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("holdout_tank")) << r.out;
+  const auto& h = j["holdout_tank"];
+  ASSERT_EQ(h["rows"].size(), 6u);
+  ASSERT_TRUE(h["fit_moved"].is_boolean());
+  const double held = h["mean_abs_rel_error"].get<double>();
+  const double in = j["datasets"]["tank_velocity"]["mean_abs_rel_error"].get<double>();
+  if (h["fit_moved"].get<bool>()) EXPECT_NE(held, in);
+  else EXPECT_EQ(held, in);
+  bool listed = false;
+  for (const auto& c : j["checks"]) listed = listed || c["name"].get<std::string>().find("tank held out") != std::string::npos;
+  EXPECT_TRUE(listed);
+  const Result t = wavecat("validate --holdout tank --threads 2");
+  const bool moved = h["fit_moved"].get<bool>();
+  EXPECT_EQ(t.out.find("found no descent step from the declared starts") == std::string::npos, moved) << t.out;
+}
+
 TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   const Result r = wavecat("validate --json --threads 2");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
@@ -354,7 +379,14 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // tandem wake's chaotic runs fit far worse (28.3 %, tank 30.3 %; +-3 points, as chaotic runs
   // move more with any change).
   EXPECT_NEAR(after("Q_dynamic_stall", 0), 8.9, 1.5) << r.out;
-  EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 1.5) << r.out;
+  EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 0.2) << r.out;  // the shipped 4.1 % would fail
+  // Rows whose CFD figure lies within the wide tolerances above of the shipped 8.8 % (a switch
+  // that silently did nothing would pass them), pinned where they differ from the shipped row
+  // (fixed coefficients: deterministic to the printed 0.1 point): dynamic stall on top at the
+  // shipped coefficients has the tank at 3.8 % (shipped 4.1), no Michell wave making the CFD
+  // speeds at 9.1 % (8.8).
+  EXPECT_NEAR(after("dynamic stall (separation lag)", 1), 3.8, 0.15) << r.out;
+  EXPECT_NEAR(after("no Michell wave making", 0), 9.1, 0.15) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 0), 10.5, 1.5) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 1), 5.3, 1.5) << r.out;
   EXPECT_NEAR(after("S_tandem_wake", 0), 28.3, 3.0) << r.out;

@@ -105,11 +105,12 @@ int threads_or_default(int t) {
 
 int run_calibrate(const CalibrateOptions& o) {
   const CalibrationConfig cfg = load_calibration_config(o.config.empty() ? default_calibration_config_path() : o.config);
+  for (const auto& note : cfg.omitted_notes) warn("wavecat calibrate: warning: " + note);
   const ReferenceSet ref = load_reference_data(o.data_dir.empty() ? default_reference_dir() : o.data_dir);
   Vessel v;
   Coefficients start;  // built-in defaults: the fit does not depend on a previous fit's output
   load_parameter_file_warned(o.vessel_file.empty() ? default_vessel_path() : o.vessel_file, false, v, start);
-  if (!o.start_file.empty()) load_parameter_file(o.start_file, true, v, start);
+  if (!o.start_file.empty()) load_parameter_file_warned(o.start_file, true, v, start);
   check_vessel_consistency(v);
   FitOptions fo;
   fo.fit = o.fit;
@@ -194,6 +195,7 @@ nlohmann::ordered_json num_or_null(double x) {
 int run_validate(const ValidateOptions& o) {
   const std::string cfg_path = o.config.empty() ? default_calibration_config_path() : o.config;
   const CalibrationConfig cfg = load_calibration_config(cfg_path);
+  for (const auto& note : cfg.omitted_notes) warn("wavecat validate: warning: " + note);
   const ReferenceSet ref = load_reference_data(o.data_dir.empty() ? default_reference_dir() : o.data_dir);
   ValidationOptions vo;
   vo.thresholds = load_thresholds(o.thresholds.empty() ? default_thresholds_path() : o.thresholds);
@@ -284,7 +286,7 @@ int run_validate(const ValidateOptions& o) {
       for (const std::string& f : fitted) {
         Vessel vv = v0;
         Coefficients cv = c0;
-        load_parameter_file(f, true, vv, cv);
+        load_parameter_file_warned(f, true, vv, cv);
         table += row(std::filesystem::path(f).stem().string(), vv, cv);
       }
     }
@@ -322,7 +324,10 @@ int run_validate(const ValidateOptions& o) {
     j["trends"] = nlohmann::ordered_json::array();
     for (const auto& t : r.trends) j["trends"].push_back({{"name", t.name}, {"pass", t.pass}, {"values", t.detail}});
     j["trends_skipped"] = r.trends_skipped;
-    if (r.holdout) j["holdout_tank"] = ds_json(*r.holdout);
+    if (r.holdout) {
+      j["holdout_tank"] = ds_json(*r.holdout);
+      j["holdout_tank"]["fit_moved"] = holdout_fit_moved(*r.holdout_fit);  // false: the starts' prediction
+    }
     if (!r.cross_validation.empty()) {
       nlohmann::ordered_json cv = nlohmann::ordered_json::array();
       for (const auto& c2 : r.cross_validation)

@@ -405,6 +405,18 @@ CalibrationConfig load_calibration_config(const std::string& path) {
     }
   }
   if (cfg.parameters.empty()) throw std::runtime_error(path + ": no [[parameter]] to fit");
+  for (const auto& p : parameter_table()) {
+    if (p.omitted_note.empty()) continue;
+    const bool fixed = std::any_of(cfg.fixed.begin(), cfg.fixed.end(), [&](const auto& f) { return f.first == p.name; });
+    const bool fitted = std::any_of(cfg.parameters.begin(), cfg.parameters.end(), [&](const auto& f) { return f.name == p.name; });
+    if (fixed || fitted) continue;
+    Vessel v0;
+    Coefficients c0;
+    const std::string key = p.name.substr(5);  // without "coef."
+    cfg.omitted_notes.push_back(path + ": " + key + " is neither fixed under [model] nor fitted, so the fit uses its built-in default " +
+                                g6(get_parameter(p, v0, c0)) + ", whose meaning changed (`wavecat params`); a declaration written for the older model needs " +
+                                key + " = 0.0 under [model]");
+  }
   for (const auto& [name, val] : cfg.fixed)
     for (const auto& fp : cfg.parameters)
       if (fp.name == name)

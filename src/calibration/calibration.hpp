@@ -118,6 +118,10 @@ struct CalibrationConfig {
   double gradient_tolerance = 1e-8;
   /// Data-only information eigenvalues below this fraction of the largest are "flat".
   double flat_direction_tolerance = 1e-8;
+  /// Coefficients whose built-in default changed meaning (ParamInfo::omitted_note) that the
+  /// declaration neither fixes in [model] nor fits: a declaration written before the change
+  /// meant the old value and now fits the new default. The commands warn about each.
+  std::vector<std::string> omitted_notes;
 };
 
 /// data_root() + "/calibration/calibration.toml".

@@ -437,6 +437,12 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
   return rep;
 }
 
+bool holdout_fit_moved(const FitResult& fit) {
+  for (const auto& fp : fit.parameters)
+    if (fp.value != fp.start) return true;
+  return false;
+}
+
 std::string format_validation(const ValidationReport& r) {
   std::ostringstream o;
   char b[512];
@@ -486,6 +492,10 @@ std::string format_validation(const ValidationReport& r) {
     o << "\nHold-out: fitted on CFD only (" << r.holdout_fit->termination << ", "
       << r.holdout_fit->iterations << " iterations), tank predicted\n";
     table(*r.holdout);
+    if (!holdout_fit_moved(*r.holdout_fit))
+      o << "  note: the CFD-only fit found no descent step from the declared starts, so these are the\n"
+           "  starts' predictions; when the starts are a fit that saw the tank data (the shipped\n"
+           "  declaration's are), this is not an out-of-sample test\n";
   }
   if (!r.cross_validation.empty()) {
     o << "\nLeave-one-out cross-validation over the CFD V_C cells (refit without every datum at the cell)\n";

@@ -566,7 +566,9 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   add(csv_header(spec));
   const CaseSpec& b = spec.base;
   for (const auto& p : parameter_table()) {
-    if (p.later_switch && get_parameter(p, b.vessel, b.coef) == 0.0) continue;  // older sweeps resume
+    // Older sweeps resume: a switch added after sweeps were first written is left out at 0, the
+    // value their files meant, also once its default changed (ParamInfo::fingerprint_skips_zero).
+    if ((p.later_switch || p.fingerprint_skips_zero) && get_parameter(p, b.vessel, b.coef) == 0.0) continue;
     add(p.name);
     num(get_parameter(p, b.vessel, b.coef));
   }

@@ -92,9 +92,10 @@ std::vector<ParamInfo> build_table() {
   t.back().later_switch = true;
   coef("hull_forward_speed_terms", 0.0, 1.0, "forward-speed terms of strip theory (Salvesen-Tuck-Faltinsen: U d/dx of the sectional momentum, in pitch and the slab's relative velocity U tan theta; 0 = off, sessions 1-17; 1 = on, the default since session 18, and the shipped calibration's)", [](Coefficients& c) -> double& { return c.hull_forward_speed_terms; });
   // Not a later switch since session 18, for the reason of coef.foil_force_midchord above: files
-  // of sessions 1-16 omit it and meant 0.
+  // written before session 18 that omit it meant 0.
   t.back().omitted_note = "coef.hull_forward_speed_terms defaults to 1 (the hull's forward-speed terms on) since session 18, "
-                          "and a file written before session 17 was fitted without them: add hull_forward_speed_terms = 0 under [coef] to run it so";
+                          "and a file written before then that omits it was fitted without them: add hull_forward_speed_terms = 0 under [coef] to run it so";
+  t.back().fingerprint_skips_zero = true;  // sweeps of session 17 and before, at 0, still resume
   return t;
 }
 

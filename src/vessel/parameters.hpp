@@ -30,8 +30,14 @@ struct ParamInfo {
   /// whose default is not 0 (coef.foil_force_midchord since session 17, coef.hull_forward_speed_terms since
   /// session 18) is not one.
   bool later_switch = false;
+  /// A former later switch whose default is no longer 0 (coef.hull_forward_speed_terms since
+  /// session 18): a sweep's fingerprint still leaves it out at 0, so the sweeps written while it
+  /// was a later switch resume (coef.foil_force_midchord is not one: session 17 fingerprinted it
+  /// at 0, and those sweeps resume as they are).
+  bool fingerprint_skips_zero = false;
   /// Added to the partial-file warning when a file omits this parameter (empty: nothing), for a
-  /// default whose meaning changed (coef.foil_force_midchord, coef.hull_forward_speed_terms).
+  /// default whose meaning changed (coef.foil_force_midchord, coef.hull_forward_speed_terms); a
+  /// calibration declaration that does not set it is warned about too (calibration.cpp).
   std::string omitted_note = {};
 };
 

@@ -94,9 +94,11 @@ struct StripMotion {
   ///     down, so w_r gains U tan(theta) (radiation and viscous damping, Gerritsma-Beukelman) and
   ///     the added-mass force -a33 d/dt of it, taken as -a33 U theta' (1 + tan^2 theta): STF's
   ///     B35 = +U A33 and A35 = -U B33 / omega_e^2. The U' tan(theta) part is left out: it
-  ///     would put an asymmetric surge-heave entry into the mass matrix, and it is not small
-  ///     (estimated from the amplitudes at 0.25 m / 8 m, surge speed +-0.18 m/s and pitch
-  ///     +-4 deg at omega_e = 3.3 rad/s: ~1/4 of U theta', not measured in a run);
+  ///     would put an asymmetric surge-heave entry into the mass matrix, and although it is ~1/4
+  ///     of U theta' in amplitude (surge speed +-0.19 m/s, pitch +-3.7 deg at omega_e = 3.3
+  ///     rad/s, 0.25 m / 8 m), it moves V_C by at most 0.25 % on the 16 paper cells (session 18,
+  ///     a throw-away run with u' lagged by one evaluation: 0.6747 -> 0.6736 m/s at 0.25 m / 8 m),
+  ///     below the forecast's 0.5 % time-step budget;
   /// (2) U d/dx integrated by parts against the pitch arm -x gives the pure generalized pitch
   ///     moment U (a33 w_r + b33 s_r) per strip, s_r the relative displacement: h_rest - h plus
   ///     the slab's own, the time integral of U tan(theta), taken for a motion at the encounter

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "support/cli_test_support.hpp"
+#include "calibration/validation.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -89,9 +90,21 @@ TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   bool listed = false;
   for (const auto& c : j["checks"]) listed = listed || c["name"].get<std::string>().find("tank held out") != std::string::npos;
   EXPECT_TRUE(listed);
-  const Result t = wavecat("validate --holdout tank --threads 2");
-  const bool moved = h["fit_moved"].get<bool>();
-  EXPECT_EQ(t.out.find("found no descent step from the declared starts") == std::string::npos, moved) << t.out;
+  // The text report's note, on a report built here (a second validate run would cost 11 s):
+  // present exactly when no fitted coefficient left its start.
+  wavecat::ValidationReport rep;
+  rep.holdout = wavecat::DatasetSummary{};
+  rep.holdout_fit = wavecat::FitResult{};
+  wavecat::FittedCoefficient fc;
+  fc.name = "coef.form_factor";
+  fc.start = fc.value = 1.5;
+  rep.holdout_fit->parameters.push_back(fc);
+  const std::string note = "found no descent step from the declared starts";
+  EXPECT_FALSE(wavecat::holdout_fit_moved(*rep.holdout_fit));
+  EXPECT_NE(wavecat::format_validation(rep).find(note), std::string::npos);
+  rep.holdout_fit->parameters[0].value = 1.6;
+  EXPECT_TRUE(wavecat::holdout_fit_moved(*rep.holdout_fit));
+  EXPECT_EQ(wavecat::format_validation(rep).find(note), std::string::npos);
 }
 
 TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {

@@ -100,10 +100,10 @@ TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   fc.start = fc.value = 1.5;
   rep.holdout_fit->parameters.push_back(fc);
   const std::string note = "found no descent step from the declared starts";
-  EXPECT_FALSE(wavecat::holdout_fit_moved(*rep.holdout_fit));
+  EXPECT_FALSE(wavecat::fit_moved(*rep.holdout_fit));
   EXPECT_NE(wavecat::format_validation(rep).find(note), std::string::npos);
   rep.holdout_fit->parameters[0].value = 1.6;
-  EXPECT_TRUE(wavecat::holdout_fit_moved(*rep.holdout_fit));
+  EXPECT_TRUE(wavecat::fit_moved(*rep.holdout_fit));
   EXPECT_EQ(wavecat::format_validation(rep).find(note), std::string::npos);
 }
 

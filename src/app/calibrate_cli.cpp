@@ -326,7 +326,7 @@ int run_validate(const ValidateOptions& o) {
     j["trends_skipped"] = r.trends_skipped;
     if (r.holdout) {
       j["holdout_tank"] = ds_json(*r.holdout);
-      j["holdout_tank"]["fit_moved"] = holdout_fit_moved(*r.holdout_fit);  // false: the starts' prediction
+      j["holdout_tank"]["fit_moved"] = fit_moved(*r.holdout_fit);  // false: the starts' prediction
     }
     if (!r.cross_validation.empty()) {
       nlohmann::ordered_json cv = nlohmann::ordered_json::array();

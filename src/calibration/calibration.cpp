@@ -405,13 +405,13 @@ CalibrationConfig load_calibration_config(const std::string& path) {
     }
   }
   if (cfg.parameters.empty()) throw std::runtime_error(path + ": no [[parameter]] to fit");
+  Vessel v0;  // the built-in defaults, for the value an omitted switch takes
+  Coefficients c0;
   for (const auto& p : parameter_table()) {
     if (p.omitted_note.empty()) continue;
     const bool fixed = std::any_of(cfg.fixed.begin(), cfg.fixed.end(), [&](const auto& f) { return f.first == p.name; });
     const bool fitted = std::any_of(cfg.parameters.begin(), cfg.parameters.end(), [&](const auto& f) { return f.name == p.name; });
     if (fixed || fitted) continue;
-    Vessel v0;
-    Coefficients c0;
     const std::string key = p.name.substr(5);  // without "coef."
     cfg.omitted_notes.push_back(path + ": " + key + " is neither fixed under [model] nor fitted, so the fit uses its built-in default " +
                                 g6(get_parameter(p, v0, c0)) + ", whose meaning changed (`wavecat params`); a declaration written for the older model needs " +

@@ -387,7 +387,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
       try {
         // Start from the validated coefficients: the refit only has to move by the cell's pull.
         FitResult fr = calibrate(v, c, ref, cfg, fo);
-        for (const auto& fp : fr.parameters) row.refit_moved = row.refit_moved || fp.value != fp.start;
+        row.refit_moved = fit_moved(fr);
         for (const auto& cc : fr.cells)
           if (same(cc.wave_height, row.wave_height) && same(cc.wavelength, row.wavelength)) row.predicted = cc.velocity;
         row.relative_error = (row.predicted - row.reference) / row.reference;
@@ -437,7 +437,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
   return rep;
 }
 
-bool holdout_fit_moved(const FitResult& fit) {
+bool fit_moved(const FitResult& fit) {
   for (const auto& fp : fit.parameters)
     if (fp.value != fp.start) return true;
   return false;
@@ -492,7 +492,7 @@ std::string format_validation(const ValidationReport& r) {
     o << "\nHold-out: fitted on CFD only (" << r.holdout_fit->termination << ", "
       << r.holdout_fit->iterations << " iterations), tank predicted\n";
     table(*r.holdout);
-    if (!holdout_fit_moved(*r.holdout_fit))
+    if (!fit_moved(*r.holdout_fit))
       o << "  note: the CFD-only fit found no descent step from the declared starts, so these are the\n"
            "  starts' predictions; when the starts are a fit that saw the tank data (the shipped\n"
            "  declaration's are), this is not an out-of-sample test\n";

@@ -192,6 +192,6 @@ std::string format_validation(const ValidationReport& r);
 /// Whether a fit moved any coefficient from its start: a hold-out (or leave-one-out) refit that
 /// found no descent step predicts with its starts, which is an out-of-sample test only when the
 /// starts did not see the held-out data.
-bool holdout_fit_moved(const FitResult& fit);
+bool fit_moved(const FitResult& fit);
 
 }  // namespace wavecat

@@ -112,7 +112,7 @@ struct StripMotion {
   /// measured from the zero-speed rest state, so the mean trim and sinkage under way also give
   /// steady terms (-U b33 tan(mean theta) in heave, U b33 mean s_r in pitch, a (U mean theta)^2
   /// part in Gerritsma-Beukelman) that STF's zero-mean harmonic terms do not have; small at the
-  /// paper's speeds (mean trim 0.3 deg against the +-4 deg swing at 0.25 m / 8 m).
+  /// paper's speeds (mean trim 0.16 deg against the +-3.7 deg swing at 0.25 m / 8 m, session 18).
   double forward_speed = 0.0;
   double tan_theta = 0.0;  ///< tan of the hull pitch, with forward_speed (the slab term)
 };

@@ -47,12 +47,13 @@ int WaveResistanceTable::size() {
 
 double WaveResistanceTable::speed(int i) {
   // Node j of a segment is u_start + j du; its last node is the next segment's first (so the
-  // same speed whichever segment a lookup lands in), and the table ends at 6 m/s.
+  // same speed whichever segment a lookup lands in), and the table ends at the last one's end.
   for (const SpeedGridSegment& g : kWaveResistanceGrid) {
     if (i < g.intervals) return g.u_start + i * g.du;
     i -= g.intervals;
   }
-  return 6.0;
+  const SpeedGridSegment& last = kWaveResistanceGrid[std::size(kWaveResistanceGrid) - 1];
+  return last.u_start + last.intervals * last.du;
 }
 
 namespace {

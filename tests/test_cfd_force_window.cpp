@@ -6,12 +6,14 @@
 // model's start-up force window (EvalOptions::force_window = StartUp) measures the same thing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
 
 #include "calibration/calibration.hpp"
 #include "calibration/reference_data.hpp"
+#include "calibration/validation.hpp"
 #include "sim/model.hpp"
 #include "vessel/vessel_io.hpp"
 
@@ -98,4 +100,46 @@ TEST(CfdForceWindow, ModelThrustExceedsResistanceOnlyWhileTheBoatSpeedsUp) {
   const CellOutput s = evaluate_cell(v, c, 0.25, 8.0, e);
   EXPECT_EQ(s.thrust, s.thrust_steady);
   EXPECT_EQ(s.thrust_steady, o.thrust_steady);  // the window choice changes nothing else
+}
+
+// The floor validate prints under the force tables (validation.hpp ClosedBalanceFloor): with the
+// model's T_S = R_hull = X in a cell, |X - T|/T + |X - R|/R >= 1 - R/T for every X >= 0. The mean
+// of 1 - R/T over the 15 cells of Tables 9 and 10 is 42.1 % (by hand from data/reference: 0.293
+// at the 6 m cells up to 0.687 at 0.20 m / 12 m), above the 15 % + 15 % of the thresholds, so no
+// closed-balance model meets both force targets in the steady window.
+TEST(CfdForceWindow, ClosedBalanceFloorOnTheForceErrorsExceedsTheSumOfTheTargets) {
+  const ReferenceSet ref = load_reference_data();
+  const ClosedBalanceFloor f = closed_balance_force_floor(ref);
+  EXPECT_EQ(f.cells, 15);  // 0.15 m / 12 m is missing in both tables
+  EXPECT_NEAR(f.sum_of_mean_errors, 0.4215, 0.0005);
+  const Thresholds th = load_thresholds(default_thresholds_path());
+  EXPECT_GT(f.sum_of_mean_errors, th.cfd_thrust_mean_abs + th.cfd_resistance_mean_abs);
+
+  // The bound itself, checked by brute force on one cell (0.25 m / 8 m: T 65.95, R 42.49 N):
+  // no X on a fine grid beats 1 - R/T, and X = R attains it.
+  const double T = value_at(ref.cfd_thrust, 0.25, 8.0), R = value_at(ref.cfd_resistance, 0.25, 8.0);
+  double best = 1e9;
+  for (int i = 0; i <= 20000; ++i) {
+    const double X = 0.01 * i;
+    best = std::min(best, std::abs(X - T) / T + std::abs(X - R) / R);
+  }
+  EXPECT_NEAR(best, 1.0 - R / T, 1e-4);
+}
+
+// With one cell whose R exceeds T the floor uses 1 - T/R there (the bound is symmetric), and with
+// no cell holding both values it is NaN, not 0.
+TEST(CfdForceWindow, ClosedBalanceFloorIsSymmetricAndNaNWithoutData) {
+  ReferenceSet ref;
+  ReferencePoint t, r;
+  t.wave_height_m = r.wave_height_m = 0.2;
+  t.wavelength_m = r.wavelength_m = 8.0;
+  t.value = 10.0;
+  r.value = 20.0;
+  ref.cfd_thrust.push_back(t);
+  ref.cfd_resistance.push_back(r);
+  EXPECT_NEAR(closed_balance_force_floor(ref).sum_of_mean_errors, 0.5, 1e-12);
+  ref.cfd_resistance.clear();
+  const ClosedBalanceFloor none = closed_balance_force_floor(ref);
+  EXPECT_EQ(none.cells, 0);
+  EXPECT_TRUE(std::isnan(none.sum_of_mean_errors));
 }

@@ -351,6 +351,10 @@ int run_validate(const ValidateOptions& o) {
            {"velocity_model_mps", num_or_null(w.velocity_model)}});
     j["startup_window"]["thrust_mean_abs_rel_error"] = num_or_null(r.startup_thrust_mean_abs);
     j["startup_window"]["resistance_mean_abs_rel_error"] = num_or_null(r.startup_resistance_mean_abs);
+    // The least mean T_S + mean R_hull error a closed steady balance can reach (validation.hpp).
+    j["closed_balance_force_floor"] = {
+        {"sum_of_mean_abs_rel_errors", num_or_null(r.closed_balance_floor.sum_of_mean_errors)},
+        {"cells", r.closed_balance_floor.cells}};
     j["forecast_consistency"] = nlohmann::ordered_json::array();
     for (const auto& f : r.forecast_consistency)
       j["forecast_consistency"].push_back({{"wave_height_m", f.wave_height}, {"wavelength_m", f.wavelength},

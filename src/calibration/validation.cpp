@@ -216,6 +216,7 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     rep.startup_thrust_mean_abs = n_t ? sum_t / n_t : std::nan("");
     rep.startup_resistance_mean_abs = n_r ? sum_r / n_r : std::nan("");
   }
+  rep.closed_balance_floor = closed_balance_force_floor(ref);
 
   // ---- what `forecast` says at the same cells (warm start, steady detection, the forecast's
   // own defaults for duration and tolerance)
@@ -437,6 +438,21 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
   return rep;
 }
 
+ClosedBalanceFloor closed_balance_force_floor(const ReferenceSet& ref) {
+  ClosedBalanceFloor f;
+  double sum = 0.0;
+  for (const auto& p : ref.cfd_thrust) {
+    const ReferencePoint* pr = find_point(ref.cfd_resistance, p.wave_height_m, p.wavelength_m);
+    if (!p.present() || !pr || !pr->present()) continue;
+    const double T = *p.value, R = *pr->value;
+    // 1 - R/T for T > R; the same bound written for the other order, 1 - T/R, when R > T.
+    sum += T >= R ? 1.0 - R / T : 1.0 - T / R;
+    ++f.cells;
+  }
+  if (f.cells) f.sum_of_mean_errors = sum / f.cells;
+  return f;
+}
+
 bool fit_moved(const FitResult& fit) {
   for (const auto& fp : fit.parameters)
     if (fp.value != fp.start) return true;
@@ -466,6 +482,25 @@ std::string format_validation(const ValidationReport& r) {
     std::snprintf(b, sizeof b, "  mean abs error %.1f %%, max %.1f %% (%d points)\n", 100 * d.mean_abs,
                   100 * d.max_abs, d.n);
     o << b;
+    if (d.dataset == "cfd_resistance" && r.eval.force_window == ForceWindow::Steady &&
+        std::isfinite(r.closed_balance_floor.sum_of_mean_errors)) {
+      // After both force tables: why the two force targets cannot hold together here.
+      double model_sum = 0.0;
+      int found = 0;
+      for (const auto& e : r.datasets)
+        if (e.dataset == "cfd_thrust" || e.dataset == "cfd_resistance") {
+          model_sum += e.mean_abs;
+          ++found;
+        }
+      char model[32] = "n/a";
+      if (found == 2) std::snprintf(model, sizeof model, "%.1f %%", 100 * model_sum);
+      std::snprintf(b, sizeof b,
+                    "  T_S + R_hull: any model whose mean thrust equals its hull resistance (this window)\n"
+                    "  has mean error T_S + mean error R_hull >= %.1f %% on these %d cells (model: %s);\n"
+                    "  the CFD's T_S exceeds its R_hull because its boat was still speeding up\n",
+                    100 * r.closed_balance_floor.sum_of_mean_errors, r.closed_balance_floor.cells, model);
+      o << b;
+    }
   };
   for (const auto& d : r.datasets) table(d);
   o << "\nTank validation (paper Table 6 form; V_C in m/s: D = tank, S = simulation, E = D - S, and the U columns; U_V^2 = U_D^2 + U_SN^2,\n"

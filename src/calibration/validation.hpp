@@ -4,6 +4,7 @@
 // Table 6 quantities for the tank points (E = D - S, U_V^2 = U_D^2 + U_SN^2) next to the CFD's own,
 // trend checks, optional tank hold-out and leave-one-out cross-validation, and pass/fail against
 // calibration/thresholds.toml.
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -142,6 +143,21 @@ FitConsistencyCounts count_flags(const std::vector<FitConsistencyRow>& rows);
 /// The Markdown section calibrate appends to REPORT.md for these rows.
 std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows, double dt);
 
+/// The least the T_S and R_hull mean absolute errors can add up to for ANY model whose mean foil
+/// thrust equals its mean hull resistance in every cell (steady self-propulsion, the window the
+/// fit and `validate` use by default). Per cell, with the model's T = R = X >= 0 and the CFD's
+/// T > R: |X - T| / T + |X - R| / R >= 1 - R / T, with equality at X = R (the sum is linear in X
+/// between R and T and larger outside). So mean e_T + mean e_R >= mean (1 - R / T) over the
+/// cells that have both values. On Tables 9 and 10 that is 42.1 % (calibration/README.md, "T_S
+/// against R_hull"): the 15 % + 15 % targets cannot both hold in the steady window, by any
+/// change of the model that keeps the balance closed; only a window where the boat accelerates
+/// can meet them.
+struct ClosedBalanceFloor {
+  double sum_of_mean_errors = std::nan("");  ///< mean (1 - R/T), relative
+  int cells = 0;                             ///< cells with both T_S and R_hull
+};
+ClosedBalanceFloor closed_balance_force_floor(const ReferenceSet& ref);
+
 struct ValidationOptions {
   EvalOptions eval;
   int threads = 0;
@@ -176,6 +192,9 @@ struct ValidationReport {
   std::vector<ForecastConsistencyRow> forecast_consistency;  ///< CFD V_C cells
   std::vector<StartupWindowRow> startup_window;              ///< CFD T_S / R_hull cells
   double startup_thrust_mean_abs = 0, startup_resistance_mean_abs = 0;  ///< relative
+  /// closed_balance_force_floor(ref): what the T_S and R_hull mean errors can reach together in
+  /// the steady window; NaN when the reference data hold no cell with both.
+  ClosedBalanceFloor closed_balance_floor;
   std::vector<Check> checks;
   bool pass = false;
   std::vector<std::string> failed;  ///< names of failed checks

@@ -403,6 +403,11 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(after("R_stall_spread", 0), 10.5, 1.5) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 1), 5.3, 1.5) << r.out;
   EXPECT_NEAR(after("S_tandem_wake", 0), 28.3, 3.0) << r.out;
+  // Session 19: the attached-only weight fitted as a 9th coefficient, 0.26 (variants/
+  // T_attached_weight.toml): 7.3 % and tank 4.8 %, one metastable cell. Pinned tighter than the
+  // others on the tank: the shipped 4.1 % and P's 7.1 % would both fail it.
+  EXPECT_NEAR(after("T_attached_weight", 0), 7.3, 1.0) << r.out;
+  EXPECT_NEAR(after("T_attached_weight", 1), 4.8, 0.3) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

@@ -391,6 +391,15 @@ TEST(Calibration, BrokenConfigurationGivesFileLineColumn) {
   expect_error([&] { load_calibration_config(p); }, p + ":2:11: ", "not a model coefficient");
   write_text(p, "[model]\nform_factor = 1.0\n\n[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\n");
   expect_error([&] { load_calibration_config(p); }, p + ": ", "both held fixed");
+  // holdout_start (the tank-blind start of validate --holdout tank): inside the bounds, and for
+  // every fitted coefficient or none (a partial set would mix tank-blind and fitted starts).
+  write_text(p, "[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\nholdout_start = 1.5\n");
+  expect_error([&] { load_calibration_config(p); }, p + ":1:1: ", "holdout_start 1.5 outside its bounds");
+  write_text(p, "[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\nholdout_start = 0.5\n\n"
+                "[[parameter]]\nname = \"coef.hinge_stiffness\"\nlower = 0.5\nupper = 2\n");
+  expect_error([&] { load_calibration_config(p); }, p + ": ", "holdout_start is given for 1 of 2");
+  write_text(p, "[[parameter]]\nname = \"coef.form_factor\"\nlower = 0\nupper = 1\nholdout_start = 0.5\n");
+  EXPECT_EQ(load_calibration_config(p).parameters.at(0).holdout_start.value_or(-1.0), 0.5);
   // validate runs the tank points at dt / 2, so the configuration's dt keeps that run legal.
   write_text(p, "[run]\ndt = 0.001\n");
   expect_error([&] { load_calibration_config(p); }, p + ":1:1: ", "dt must be in [0.002, 0.2] s");

@@ -327,6 +327,7 @@ int run_validate(const ValidateOptions& o) {
     if (r.holdout) {
       j["holdout_tank"] = ds_json(*r.holdout);
       j["holdout_tank"]["fit_moved"] = fit_moved(*r.holdout_fit);  // false: the starts' prediction
+      j["holdout_tank"]["tank_blind_start"] = r.holdout_tank_blind_start;  // holdout_start values
     }
     if (!r.cross_validation.empty()) {
       nlohmann::ordered_json cv = nlohmann::ordered_json::array();

@@ -358,10 +358,11 @@ CalibrationConfig load_calibration_config(const std::string& path) {
           else if (n == "lower") { fp.lower = need_number(path, pv, n); has_lower = true; }
           else if (n == "upper") { fp.upper = need_number(path, pv, n); has_upper = true; }
           else if (n == "start") fp.start = need_number(path, pv, n);
+          else if (n == "holdout_start") fp.holdout_start = need_number(path, pv, n);
           else if (n == "prior") fp.prior = need_number(path, pv, n);
           else if (n == "prior_sigma") { fp.prior_sigma_rel = need_number(path, pv, n); sigma_node = &pv; }
           else if (n == "reason") fp.reason = need_string(path, pv, n);
-          else cfg_error(path, pv, "unknown key '" + n + "' in [[parameter]] (name, lower, upper, start, prior, prior_sigma, reason)");
+          else cfg_error(path, pv, "unknown key '" + n + "' in [[parameter]] (name, lower, upper, start, holdout_start, prior, prior_sigma, reason)");
         }
         if (fp.name.empty()) cfg_error(path, pn, "[[parameter]] needs a name (\"coef.<field>\")");
         const ParamInfo* info = find_parameter(fp.name);
@@ -376,6 +377,8 @@ CalibrationConfig load_calibration_config(const std::string& path) {
                                   "] must satisfy " + g6(info->min) + " <= lower < upper <= " + g6(info->max));
         if (fp.start && (*fp.start < fp.lower || *fp.start > fp.upper))
           cfg_error(path, pn, fp.name + ": start " + g6(*fp.start) + " outside its bounds");
+        if (fp.holdout_start && (*fp.holdout_start < fp.lower || *fp.holdout_start > fp.upper))
+          cfg_error(path, pn, fp.name + ": holdout_start " + g6(*fp.holdout_start) + " outside its bounds");
         if (fp.prior) {
           if (*fp.prior == 0.0) cfg_error(path, pn, fp.name + ": prior 0 cannot have a relative sigma");
           if (!(fp.prior_sigma_rel > 0))
@@ -405,6 +408,14 @@ CalibrationConfig load_calibration_config(const std::string& path) {
     }
   }
   if (cfg.parameters.empty()) throw std::runtime_error(path + ": no [[parameter]] to fit");
+  {
+    int with = 0;
+    for (const auto& fp : cfg.parameters) with += fp.holdout_start.has_value();
+    if (with != 0 && with != static_cast<int>(cfg.parameters.size()))
+      throw std::runtime_error(path + ": holdout_start is given for " + std::to_string(with) + " of " +
+                               std::to_string(cfg.parameters.size()) +
+                               " [[parameter]] entries: give it for all of them or for none");
+  }
   Vessel v0;  // the built-in defaults, for the value an omitted switch takes
   Coefficients c0;
   for (const auto& p : parameter_table()) {

@@ -92,6 +92,11 @@ struct FitParameter {
   std::string name;                ///< registry name, "coef.<field>"
   double lower = 0, upper = 0;     ///< physical bounds (inside the registry range)
   std::optional<double> start;     ///< start value (default: the value in the start coefficients)
+  /// Start of `validate --holdout tank`'s CFD-only refit: a value found WITHOUT the tank data,
+  /// so the held-out prediction is an out-of-sample test (the `start` values are a fit that saw
+  /// the tank, and a refit that finds no descent from them predicts in-sample). All parameters
+  /// or none have one (load_calibration_config checks).
+  std::optional<double> holdout_start;
   std::optional<double> prior;     ///< prior value
   double prior_sigma_rel = 0;      ///< prior standard deviation relative to |prior|
   std::string reason;              ///< why it is fitted / why these bounds (for the report)

@@ -344,6 +344,10 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     fo.progress = opt.fit_progress;
     CalibrationConfig cfg = *opt.config;
     cfg.eval = opt.eval;
+    // Tank-blind starts when the declaration has them (calibration.hpp FitParameter::holdout_start).
+    rep.holdout_tank_blind_start = !cfg.parameters.empty() && cfg.parameters.front().holdout_start.has_value();
+    if (rep.holdout_tank_blind_start)
+      for (auto& fp : cfg.parameters) fp.start = fp.holdout_start;
     FitResult fr = calibrate(v, opt.fit_start, ref, cfg, fo);
     DatasetSummary hs;
     hs.dataset = "tank_velocity (held out)";
@@ -525,9 +529,11 @@ std::string format_validation(const ValidationReport& r) {
       << " skipped: a cell of the paper's 4 x 4 grid it needs is not in the reference data)\n";
   if (r.holdout) {
     o << "\nHold-out: fitted on CFD only (" << r.holdout_fit->termination << ", "
-      << r.holdout_fit->iterations << " iterations), tank predicted\n";
+      << r.holdout_fit->iterations << " iterations, from the "
+      << (r.holdout_tank_blind_start ? "declaration's tank-blind holdout_start values" : "declared starts")
+      << "), tank predicted\n";
     table(*r.holdout);
-    if (!fit_moved(*r.holdout_fit))
+    if (!r.holdout_tank_blind_start && !fit_moved(*r.holdout_fit))
       o << "  note: the CFD-only fit found no descent step from the declared starts, so these are the\n"
            "  starts' predictions; when the starts are a fit that saw the tank data (the shipped\n"
            "  declaration's are), this is not an out-of-sample test\n";

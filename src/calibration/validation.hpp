@@ -187,6 +187,9 @@ struct ValidationReport {
   int trends_skipped = 0;
   std::optional<DatasetSummary> holdout;               ///< tank predicted from a CFD-only fit
   std::optional<FitResult> holdout_fit;
+  /// The hold-out refit started from the declaration's holdout_start values (found without the
+  /// tank data: an out-of-sample test), not from its starts.
+  bool holdout_tank_blind_start = false;
   std::vector<CrossValidationRow> cross_validation;
   std::optional<double> cross_validation_mean_abs, cross_validation_max_abs;
   std::vector<ForecastConsistencyRow> forecast_consistency;  ///< CFD V_C cells

@@ -224,6 +224,40 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
 // within 1 %; the report says that every refit moved. (With the shipped fit the refits start at
 // its optimum and mostly find no descent: the report then says so, and that its mean is a lower
 // bound on the out-of-sample error.)
+// calibrate --global-search: CRS2 over the bounds before LM. On the twin data from a start far
+// from the truth (form factor 0.95 and foil drag 1.9 at the upper ends of their bounds, truth 0.30
+// and 1.05) the search lowers the cost, LM recovers the truth from its best point, and the whole
+// fit is the same to the bit on 1 and 2 threads (the seed fixes the search's random points).
+TEST(Calibration, GlobalSearchBeforeLevenbergMarquardtIsDeterministicAndLowersTheCost) {
+  const Vessel v = bundled_vessel();
+  Coefficients truth;
+  truth.form_factor = 0.30;
+  truth.foil_drag = 1.05;
+  const ReferenceSet ref = synthetic(v, truth, short_runs());
+  CalibrationConfig cfg = twin_config();
+  cfg.parameters[0].start = 0.95;
+  cfg.parameters[1].start = 1.9;
+  auto fit = [&](int threads) {
+    FitOptions fo;
+    fo.fit = "cfd";
+    fo.threads = threads;
+    fo.global_search_evaluations = 40;
+    fo.global_search_seed = 7;
+    return calibrate(v, Coefficients{}, ref, cfg, fo);
+  };
+  const FitResult a = fit(2), b = fit(1);
+  EXPECT_EQ(a.search_evaluations, 40);
+  EXPECT_EQ(a.search_seed, 7u);
+  EXPECT_LT(a.search_best_cost, 0.5 * a.search_start_cost);
+  EXPECT_EQ(a.initial_cost, a.search_best_cost);  // LM starts where the search ended
+  EXPECT_NEAR(a.coef.form_factor, 0.30, 0.01 * 0.30) << a.message;
+  EXPECT_NEAR(a.coef.foil_drag, 1.05, 0.01 * 1.05) << a.message;
+  EXPECT_EQ(a.coef.form_factor, b.coef.form_factor);
+  EXPECT_EQ(a.coef.foil_drag, b.coef.foil_drag);
+  EXPECT_EQ(a.search_best_cost, b.search_best_cost);
+  EXPECT_NE(fit_report_text(a).find("global search before Ceres: NLopt CRS2"), std::string::npos);
+}
+
 TEST(Calibration, CrossValidationOnTwinDataPredictsTheLeftOutCell) {
   const Vessel v = bundled_vessel();
   Coefficients truth;

@@ -39,6 +39,9 @@ struct CalibrateOptions {
   std::string start_file;
   int threads = 0;
   bool quiet = false;
+  int global_search = 0;          ///< CRS2 evaluations before LM (0: none)
+  unsigned seed = 1;              ///< of the global search
+  bool ignore_declared_starts = false;
 };
 
 struct ValidateOptions {
@@ -104,8 +107,15 @@ int threads_or_default(int t) {
 }
 
 int run_calibrate(const CalibrateOptions& o) {
-  const CalibrationConfig cfg = load_calibration_config(o.config.empty() ? default_calibration_config_path() : o.config);
+  CalibrationConfig cfg = load_calibration_config(o.config.empty() ? default_calibration_config_path() : o.config);
   for (const auto& note : cfg.omitted_notes) warn("wavecat calibrate: warning: " + note);
+  if (o.global_search < 0 || o.global_search > 100000)
+    throw std::invalid_argument("--global-search = " + std::to_string(o.global_search) +
+                                ": must be in [0, 100000] evaluations (0: none)");
+  // The declaration's starts are a previous fit's result; without them every coefficient starts
+  // from the built-in default (or the --start file), e.g. for a start that has not seen some data.
+  if (o.ignore_declared_starts)
+    for (auto& fp : cfg.parameters) fp.start.reset();
   const ReferenceSet ref = load_reference_data(o.data_dir.empty() ? default_reference_dir() : o.data_dir);
   Vessel v;
   Coefficients start;  // built-in defaults: the fit does not depend on a previous fit's output
@@ -120,6 +130,14 @@ int run_calibrate(const CalibrateOptions& o) {
   fo.progress = [quiet](const FitProgress& p) {
     if (!quiet) print_progress(p);
     InterruptNotice::progress(static_cast<std::size_t>(p.iteration));
+  };
+  fo.global_search_evaluations = o.global_search;
+  fo.global_search_seed = o.seed;
+  fo.search_progress = [quiet, n = o.global_search](int k, double best, double elapsed) {
+    if (!quiet) {
+      std::fprintf(stderr, "calibrate: global search %5d/%d evaluations  best cost %.6g  elapsed %.1f s\n", k, n, best, elapsed);
+      std::fflush(stderr);
+    }
   };
   fit_datasets(fo.fit, fo.exclude);  // validate the options before the first forecast
   const std::string out = o.out.empty() ? default_coefficients_path() : o.out;
@@ -155,6 +173,9 @@ int run_calibrate(const CalibrateOptions& o) {
   write_files_atomically({{report, fit_report_text(r) + "\n" + fit_consistency_markdown(consistency, r.eval.dt),
                            "--report"},
                           {out, coefficients_file_text(r), "--out"}});
+  if (r.search_evaluations > 0)
+    std::printf("wavecat calibrate: global search (CRS2, seed %u): %d evaluations, cost %.6g -> %.6g\n",
+                r.search_seed, r.search_evaluations, r.search_start_cost, r.search_best_cost);
   std::printf("wavecat calibrate: %s after %d iterations, cost %.6g -> %.6g, %ld forecasts, %.1f s wall, %.1f s CPU\n",
               r.termination.c_str(), r.iterations, r.initial_cost, r.final_cost, r.forecasts, r.wall_time_s, r.cpu_time_s);
   for (const auto& p : r.parameters) {
@@ -392,6 +413,9 @@ CLI::App* add_calibrate_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--config", o->config, "fit declaration (default calibration/calibration.toml)");
   c->add_option("--vessel", o->vessel_file, "vessel file (default data/vessels/wave-controller.toml)");
   c->add_option("--start", o->start_file, "start from this coefficients file instead of the built-in defaults");
+  c->add_flag("--ignore-declared-starts", o->ignore_declared_starts, "start every fitted coefficient from the built-in default (or the --start file) instead of the declaration's start values");
+  c->add_option("--global-search", o->global_search, "derivative-free global search (NLopt CRS2) of this many cost evaluations over the declared bounds before Levenberg-Marquardt (default 0: none; each is one forecast per cell)");
+  c->add_option("--seed", o->seed, "seed of the global search (default 1; the same seed gives the same fit)");
   c->add_option("--threads", o->threads, "worker threads (default 0 = all cores; results identical for any count)");
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
   run = [o] { return run_calibrate(*o); };

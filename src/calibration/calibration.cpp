@@ -2,6 +2,7 @@
 #include "io/files.hpp"
 
 #include <ceres/ceres.h>
+#include <nlopt.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -767,6 +768,63 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
       throw std::runtime_error("the model fails at the start coefficients: " + cost->last_error());
     res.initial_cost = c0;
   }
+  if (opt.global_search_evaluations > 0) {
+    // CRS2's population is the start plus random points in the bounds (nlopt::srand: the same
+    // points every run); a point where the model fails costs 1e30 instead of ending the search.
+    struct Search {
+      ceres::Problem* problem;
+      std::vector<double>* x;
+      const FitOptions* opt;
+      std::chrono::steady_clock::time_point t0;
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<double> xbest;
+      int n = 0;
+    } s{&problem, &x, &opt, t0, res.initial_cost, x, 0};
+    auto f = [](const std::vector<double>& u, std::vector<double>&, void* d) -> double {
+      Search& s = *static_cast<Search*>(d);
+      // CRS2 checks maxeval per generation; stopping here makes the count exact.
+      if (s.n >= s.opt->global_search_evaluations) throw nlopt::forced_stop();
+      std::copy(u.begin(), u.end(), s.x->begin());  // the parameter blocks Ceres evaluates
+      double c = 0;
+      if (!s.problem->Evaluate(ceres::Problem::EvaluateOptions(), &c, nullptr, nullptr, nullptr) ||
+          !std::isfinite(c))
+        c = 1e30;
+      ++s.n;
+      if (c < s.best) {
+        s.best = c;
+        s.xbest = u;
+      }
+      if (s.opt->search_progress && s.n % 50 == 0)
+        s.opt->search_progress(s.n, s.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - s.t0).count());
+      return c;
+    };
+    nlopt::opt g(nlopt::GN_CRS2_LM, static_cast<unsigned>(p));
+    std::vector<double> lo(p), hi(p);
+    for (std::size_t i = 0; i < p; ++i) {
+      lo[i] = cfg.parameters[i].lower;
+      hi[i] = cfg.parameters[i].upper;
+    }
+    g.set_lower_bounds(lo);
+    g.set_upper_bounds(hi);
+    g.set_min_objective(+f, &s);
+    g.set_maxeval(opt.global_search_evaluations);
+    nlopt::srand(opt.global_search_seed);
+    std::vector<double> u = x;
+    double fu = 0;
+    try {
+      g.optimize(u, fu);
+    } catch (const std::exception&) {
+      // roundoff or a forced stop: keep the best point evaluated so far
+    }
+    if (opt.search_progress)
+      opt.search_progress(s.n, s.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    res.search_evaluations = s.n;
+    res.search_start_cost = res.initial_cost;
+    res.search_best_cost = s.best;
+    res.search_seed = opt.global_search_seed;
+    x = s.xbest;
+    res.initial_cost = s.best;
+  }
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -1152,6 +1210,13 @@ std::string fit_report_text(const FitResult& r) {
                     ? "wave periods 5-12 from rest (the CFD's window)"
                     : "the V_C window");
   o << b;
+  if (r.search_evaluations > 0) {
+    std::snprintf(b, sizeof b,
+                  "* global search before Ceres: NLopt CRS2 (GN_CRS2_LM, seed %u) over the bounds, %d "
+                  "evaluations, cost %.6g at the start -> %.6g, where Ceres started\n",
+                  r.search_seed, r.search_evaluations, r.search_start_cost, r.search_best_cost);
+    o << b;
+  }
   std::snprintf(b, sizeof b,
                 "* Ceres: %s after %d iterations (%s); cost %.6g -> %.6g (data part %.6g, %d data "
                 "residuals); %ld forecasts, %.1f s wall on %d thread(s), %.1f s CPU\n",

@@ -158,6 +158,16 @@ struct FitOptions {
   std::vector<std::tuple<std::string, double, double>> exclude_points;
   int threads = 0;                          ///< 0: hardware concurrency
   std::function<void(const FitProgress&)> progress;
+  /// Derivative-free global search before Levenberg-Marquardt (0: none): NLopt's CRS2 with local
+  /// mutation (GN_CRS2_LM) over the declared bounds, this many evaluations of the same cost
+  /// (data residuals and priors), seeded, so the same inputs give the same point; LM starts from
+  /// its best point. For the rough cost surface of this model, where LM stays in the basin of
+  /// its start, and for starts that must carry no information from other data (the tank-blind
+  /// holdout_start values: calibration/README.md, "Session 19").
+  int global_search_evaluations = 0;
+  unsigned global_search_seed = 1;
+  /// Called every 50 search evaluations and at the end: evaluations, best cost, elapsed s.
+  std::function<void(int, double, double)> search_progress;
 };
 
 struct ResidualRow {
@@ -194,6 +204,11 @@ struct FitResult {
   double wall_time_s = 0;
   double cpu_time_s = 0;     ///< process CPU time (all threads) during the fit: load-independent
   long forecasts = 0;
+  /// FitOptions::global_search_evaluations run (0: none), the cost at the declared start and at
+  /// the search's best point (where LM started; initial_cost is then that one).
+  int search_evaluations = 0;
+  double search_start_cost = 0, search_best_cost = 0;
+  unsigned search_seed = 0;
   /// sigma scale: sqrt(max(1, 2 data_cost / (m - p))) -- the residual spread the model leaves.
   double sigma_scale = 1;
   int data_residuals = 0;

@@ -71,10 +71,10 @@ TEST(Validate, FailsWithABadCoefficientFile) {
 }
 
 // `--holdout tank` fits on the CFD tables alone and predicts the six tank points. Reference: the
-// session-18 review: from the shipped declaration's starts (the all-data optimum) that fit finds
-// no descent step, so its "prediction" is the in-sample value, which the output must say; when
-// the fit did not move, the held-out errors equal the in-sample ones exactly (an invariant, not
-// a pin), and when it moved they differ.
+// session-18 review: from the shipped declaration's starts (the all-data optimum) that fit found
+// no descent step, so its "prediction" was the in-sample value, which the output must say. Since
+// session 19 it starts from the declaration's tank-blind holdout_start values instead, and the
+// note is kept for declarations without them (checked on a report built here).
 TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   const Result r = wavecat("validate --holdout tank --json --threads 2");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
@@ -83,10 +83,14 @@ TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   const auto& h = j["holdout_tank"];
   ASSERT_EQ(h["rows"].size(), 6u);
   ASSERT_TRUE(h["fit_moved"].is_boolean());
+  // Since session 19 the shipped declaration has tank-blind holdout_start values (found by
+  // `calibrate --fit cfd --ignore-declared-starts --global-search 2500`, calibration/README.md
+  // "Session 19"), so the hold-out is an out-of-sample test: its prediction is not the in-sample one.
+  ASSERT_TRUE(h["tank_blind_start"].get<bool>());
   const double held = h["mean_abs_rel_error"].get<double>();
   const double in = j["datasets"]["tank_velocity"]["mean_abs_rel_error"].get<double>();
-  if (h["fit_moved"].get<bool>()) EXPECT_NE(held, in);
-  else EXPECT_EQ(held, in);
+  EXPECT_NE(held, in);
+  EXPECT_NEAR(held, 0.0421, 0.005);  // 4.2 %, measured in session 19 (calibration/README.md)
   bool listed = false;
   for (const auto& c : j["checks"]) listed = listed || c["name"].get<std::string>().find("tank held out") != std::string::npos;
   EXPECT_TRUE(listed);
@@ -102,6 +106,10 @@ TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   const std::string note = "found no descent step from the declared starts";
   EXPECT_FALSE(wavecat::fit_moved(*rep.holdout_fit));
   EXPECT_NE(wavecat::format_validation(rep).find(note), std::string::npos);
+  rep.holdout_tank_blind_start = true;  // from tank-blind starts not moving is no reason to warn
+  EXPECT_EQ(wavecat::format_validation(rep).find(note), std::string::npos);
+  EXPECT_NE(wavecat::format_validation(rep).find("tank-blind holdout_start"), std::string::npos);
+  rep.holdout_tank_blind_start = false;
   rep.holdout_fit->parameters[0].value = 1.6;
   EXPECT_TRUE(wavecat::fit_moved(*rep.holdout_fit));
   EXPECT_EQ(wavecat::format_validation(rep).find(note), std::string::npos);

@@ -218,16 +218,12 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
 // [model] values are applied to the model the fit runs: a twin experiment whose data were made
 // with a non-default viscous heave damping is fitted back only when that value is held fixed, and
 // the written coefficients carry it.
-// Leave-one-out (`validate --cross-validate`, issue #3) on twin data: started off the truth
-// (the defaults form factor 0.20, foil drag 1.00 against 0.30, 1.05), every refit without one
-// cell moves the coefficients and, the data being noise-free, predicts the left-out cell's V_C
-// within 1 %; the report says that every refit moved. (With the shipped fit the refits start at
-// its optimum and mostly find no descent: the report then says so, and that its mean is a lower
-// bound on the out-of-sample error.)
 // calibrate --global-search: CRS2 over the bounds before LM. On the twin data from a start far
 // from the truth (form factor 0.95 and foil drag 1.9 at the upper ends of their bounds, truth 0.30
-// and 1.05) the search lowers the cost, LM recovers the truth from its best point, and the whole
-// fit is the same to the bit on 1 and 2 threads (the seed fixes the search's random points).
+// and 1.05) the search lowers the cost and Levenberg-Marquardt starts from its best point (its own
+// initial cost, from the Ceres summary, is the search's best), and the whole fit is the same to
+// the bit on 1 and 2 threads (the seed fixes the search's random points). (LM alone reaches the
+// truth from this start as well: these cells are smooth; the search matters on rough costs.)
 TEST(Calibration, GlobalSearchBeforeLevenbergMarquardtIsDeterministicAndLowersTheCost) {
   const Vessel v = bundled_vessel();
   Coefficients truth;
@@ -256,8 +252,17 @@ TEST(Calibration, GlobalSearchBeforeLevenbergMarquardtIsDeterministicAndLowersTh
   EXPECT_EQ(a.coef.foil_drag, b.coef.foil_drag);
   EXPECT_EQ(a.search_best_cost, b.search_best_cost);
   EXPECT_NE(fit_report_text(a).find("global search before Ceres: NLopt CRS2"), std::string::npos);
+  const std::string file = coefficients_file_text(a);
+  EXPECT_NE(file.find("global_search_evaluations = 40\n"), std::string::npos);
+  EXPECT_NE(file.find("global_search_seed = 7\n"), std::string::npos);
 }
 
+// Leave-one-out (`validate --cross-validate`, issue #3) on twin data: started off the truth
+// (the defaults form factor 0.20, foil drag 1.00 against 0.30, 1.05), every refit without one
+// cell moves the coefficients and, the data being noise-free, predicts the left-out cell's V_C
+// within 1 %; the report says that every refit moved. (With the shipped fit the refits start at
+// its optimum and mostly find no descent: the report then says so, and that its mean is a lower
+// bound on the out-of-sample error.)
 TEST(Calibration, CrossValidationOnTwinDataPredictsTheLeftOutCell) {
   const Vessel v = bundled_vessel();
   Coefficients truth;

@@ -143,3 +143,25 @@ TEST(CfdForceWindow, ClosedBalanceFloorIsSymmetricAndNaNWithoutData) {
   EXPECT_EQ(none.cells, 0);
   EXPECT_TRUE(std::isnan(none.sum_of_mean_errors));
 }
+
+// validate prints the floor under the R_hull table for the steady window only: over the start-up
+// window the model's thrust and resistance differ, and the bound does not apply.
+TEST(CfdForceWindow, ValidatePrintsTheFloorForTheSteadyWindowOnly) {
+  ValidationReport rep;
+  for (const char* d : {"cfd_thrust", "cfd_resistance"}) {
+    DatasetSummary s;
+    s.dataset = d;
+    s.n = 15;
+    s.mean_abs = 0.5;
+    rep.datasets.push_back(s);
+  }
+  rep.closed_balance_floor = closed_balance_force_floor(load_reference_data());
+  const std::string line = "T_S + R_hull: any model whose mean thrust equals its hull resistance";
+  rep.eval.force_window = ForceWindow::Steady;
+  const std::string text = format_validation(rep);
+  ASSERT_NE(text.find(line), std::string::npos) << text;
+  EXPECT_NE(text.find(">= 42.1 % on these 15 cells (model: 100.0 %)"), std::string::npos) << text;
+  EXPECT_GT(text.find(line), text.find("cfd_resistance"));  // after the R_hull table
+  rep.eval.force_window = ForceWindow::StartUp;
+  EXPECT_EQ(format_validation(rep).find(line), std::string::npos);
+}

@@ -75,7 +75,7 @@ TEST(Validate, FailsWithABadCoefficientFile) {
 // no descent step, so its "prediction" was the in-sample value, which the output must say. Since
 // session 19 it starts from the declaration's tank-blind holdout_start values instead, and the
 // note is kept for declarations without them (checked on a report built here).
-TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
+TEST(Validate, HoldoutTankStartsTankBlindAndSaysWhichStartsItUsed) {
   const Result r = wavecat("validate --holdout tank --json --threads 2");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -84,7 +84,7 @@ TEST(Validate, HoldoutTankSaysWhetherItsFitLeftTheStarts) {
   ASSERT_EQ(h["rows"].size(), 6u);
   ASSERT_TRUE(h["fit_moved"].is_boolean());
   // Since session 19 the shipped declaration has tank-blind holdout_start values (found by
-  // `calibrate --fit cfd --ignore-declared-starts --global-search 2500`, calibration/README.md
+  // `calibrate --fit cfd --ignore-declared-starts --global-search 2500 --out F`, calibration/README.md
   // "Session 19"), so the hold-out is an out-of-sample test: its prediction is not the in-sample one.
   ASSERT_TRUE(h["tank_blind_start"].get<bool>());
   const double held = h["mean_abs_rel_error"].get<double>();
@@ -124,6 +124,9 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   bool all = true;
   for (const auto& c : j["checks"]) all = all && c["pass"].get<bool>();
   EXPECT_EQ(all, pass);
+  // The closed-balance floor on the force errors (validation.hpp; 42.1 % on Tables 9/10).
+  EXPECT_EQ(j["closed_balance_force_floor"]["cells"].get<int>(), 15);
+  EXPECT_NEAR(j["closed_balance_force_floor"]["sum_of_mean_abs_rel_errors"].get<double>(), 0.4215, 0.0005);
   // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 18 with
   // the hull's forward-speed terms of strip theory in the fit, fit and runs at the 0.025 s step:
   // CFD V_C 8.8 %, tank V_C 4.1 %, T_S 55.4 %, R_hull 33.7 %; session 16 after the foils' force

@@ -373,10 +373,14 @@ int run_validate(const ValidateOptions& o) {
            {"velocity_model_mps", num_or_null(w.velocity_model)}});
     j["startup_window"]["thrust_mean_abs_rel_error"] = num_or_null(r.startup_thrust_mean_abs);
     j["startup_window"]["resistance_mean_abs_rel_error"] = num_or_null(r.startup_resistance_mean_abs);
-    // The least mean T_S + mean R_hull error a closed steady balance can reach (validation.hpp).
-    j["closed_balance_force_floor"] = {
-        {"sum_of_mean_abs_rel_errors", num_or_null(r.closed_balance_floor.sum_of_mean_errors)},
-        {"cells", r.closed_balance_floor.cells}};
+    // The least mean T_S + mean R_hull error a closed steady balance can reach (validation.hpp);
+    // it applies to the steady force window only, so with force_window = startup it is null.
+    if (r.eval.force_window == ForceWindow::Steady)
+      j["closed_balance_force_floor"] = {
+          {"sum_of_mean_abs_rel_errors", num_or_null(r.closed_balance_floor.sum_of_mean_errors)},
+          {"cells", r.closed_balance_floor.cells}};
+    else
+      j["closed_balance_force_floor"] = nullptr;
     j["forecast_consistency"] = nlohmann::ordered_json::array();
     for (const auto& f : r.forecast_consistency)
       j["forecast_consistency"].push_back({{"wave_height_m", f.wave_height}, {"wavelength_m", f.wavelength},
@@ -414,8 +418,8 @@ CLI::App* add_calibrate_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--vessel", o->vessel_file, "vessel file (default data/vessels/wave-controller.toml)");
   c->add_option("--start", o->start_file, "start from this coefficients file instead of the built-in defaults");
   c->add_flag("--ignore-declared-starts", o->ignore_declared_starts, "start every fitted coefficient from the built-in default (or the --start file) instead of the declaration's start values");
-  c->add_option("--global-search", o->global_search, "derivative-free global search (NLopt CRS2) of this many cost evaluations over the declared bounds before Levenberg-Marquardt (default 0: none; each is one forecast per cell)");
-  c->add_option("--seed", o->seed, "seed of the global search (default 1; the same seed gives the same fit)");
+  CLI::Option* gs = c->add_option("--global-search", o->global_search, "derivative-free global search (NLopt CRS2) of this many cost evaluations over the declared bounds before Levenberg-Marquardt (default 0: none; each is one forecast per cell)");
+  c->add_option("--seed", o->seed, "seed of the global search (default 1; the same seed gives the same fit)")->needs(gs);
   c->add_option("--threads", o->threads, "worker threads (default 0 = all cores; results identical for any count)");
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
   run = [o] { return run_calibrate(*o); };

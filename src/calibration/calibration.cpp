@@ -764,8 +764,13 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
   {
     double c0 = 0;
     std::vector<double> r0;
-    if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &c0, &r0, nullptr, nullptr))
-      throw std::runtime_error("the model fails at the start coefficients: " + cost->last_error());
+    if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &c0, &r0, nullptr, nullptr)) {
+      // A global search can leave a start where the model fails (it scores such points 1e30);
+      // Levenberg-Marquardt cannot.
+      if (opt.global_search_evaluations <= 0)
+        throw std::runtime_error("the model fails at the start coefficients: " + cost->last_error());
+      c0 = 1e30;
+    }
     res.initial_cost = c0;
   }
   if (opt.global_search_evaluations > 0) {
@@ -794,7 +799,7 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
         s.best = c;
         s.xbest = u;
       }
-      if (s.opt->search_progress && s.n % 50 == 0)
+      if (s.opt->search_progress && s.n % 50 == 0 && s.n < s.opt->global_search_evaluations)
         s.opt->search_progress(s.n, s.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - s.t0).count());
       return c;
     };
@@ -813,8 +818,10 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
     double fu = 0;
     try {
       g.optimize(u, fu);
-    } catch (const std::exception&) {
-      // roundoff or a forced stop: keep the best point evaluated so far
+    } catch (const nlopt::forced_stop&) {
+      // the evaluation budget (above): keep the best point evaluated so far
+    } catch (const nlopt::roundoff_limited&) {
+      // CRS2 could not improve further within rounding: keep the best point as well
     }
     if (opt.search_progress)
       opt.search_progress(s.n, s.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -822,8 +829,11 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
     res.search_start_cost = res.initial_cost;
     res.search_best_cost = s.best;
     res.search_seed = opt.global_search_seed;
-    x = s.xbest;
-    res.initial_cost = s.best;
+    // Into the same storage the parameter blocks point at (x must not reallocate).
+    std::copy(s.xbest.begin(), s.xbest.end(), x.begin());
+    if (s.best >= 1e30)
+      throw std::runtime_error("the model fails at the start and at every one of the " +
+                               std::to_string(s.n) + " global-search points: " + cost->last_error());
   }
 
   ceres::Solver::Options so;
@@ -844,6 +854,8 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
   so.callbacks.push_back(&cb);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  // Where LM started, from its own summary (after a global search: the search's best point).
+  if (opt.global_search_evaluations > 0) res.initial_cost = summary.initial_cost;
   res.iterations = static_cast<int>(summary.iterations.size()) - 1;
   res.termination = ceres::TerminationTypeToString(summary.termination_type);
   res.message = summary.message;
@@ -1157,6 +1169,11 @@ std::string coefficients_file_text(const FitResult& r) {
     o << (i ? ", " : "") << toml_string(r.options.exclude[i]);
   o << "]\n";
   o << "initial_cost = " << fmt17(r.initial_cost) << "\n";
+  if (r.search_evaluations > 0) {  // calibrate --global-search: initial_cost is where it ended
+    o << "global_search_evaluations = " << r.search_evaluations << "\n";
+    o << "global_search_seed = " << r.search_seed << "\n";
+    o << "global_search_start_cost = " << fmt17(r.search_start_cost) << "\n";
+  }
   o << "final_cost = " << fmt17(r.final_cost) << "\n";
   o << "data_cost = " << fmt17(r.data_cost) << "\n";
   o << "data_residuals = " << r.data_residuals << "\n";

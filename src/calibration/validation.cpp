@@ -345,7 +345,9 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     CalibrationConfig cfg = *opt.config;
     cfg.eval = opt.eval;
     // Tank-blind starts when the declaration has them (calibration.hpp FitParameter::holdout_start).
-    rep.holdout_tank_blind_start = !cfg.parameters.empty() && cfg.parameters.front().holdout_start.has_value();
+    rep.holdout_tank_blind_start =
+        !cfg.parameters.empty() && std::all_of(cfg.parameters.begin(), cfg.parameters.end(),
+                                               [](const FitParameter& fp) { return fp.holdout_start.has_value(); });
     if (rep.holdout_tank_blind_start)
       for (auto& fp : cfg.parameters) fp.start = fp.holdout_start;
     FitResult fr = calibrate(v, opt.fit_start, ref, cfg, fo);
@@ -449,6 +451,7 @@ ClosedBalanceFloor closed_balance_force_floor(const ReferenceSet& ref) {
     const ReferencePoint* pr = find_point(ref.cfd_resistance, p.wave_height_m, p.wavelength_m);
     if (!p.present() || !pr || !pr->present()) continue;
     const double T = *p.value, R = *pr->value;
+    if (!(T > 0.0 && R > 0.0)) continue;  // relative errors need positive references
     // 1 - R/T for T > R; the same bound written for the other order, 1 - T/R, when R > T.
     sum += T >= R ? 1.0 - R / T : 1.0 - T / R;
     ++f.cells;

@@ -215,9 +215,6 @@ TEST(Calibration, TwinExperimentRecoversKnownCoefficients) {
   std::remove(path.c_str());
 }
 
-// [model] values are applied to the model the fit runs: a twin experiment whose data were made
-// with a non-default viscous heave damping is fitted back only when that value is held fixed, and
-// the written coefficients carry it.
 // calibrate --global-search: CRS2 over the bounds before LM. On the twin data from a start far
 // from the truth (form factor 0.95 and foil drag 1.9 at the upper ends of their bounds, truth 0.30
 // and 1.05) the search lowers the cost and Levenberg-Marquardt starts from its best point (its own
@@ -286,6 +283,9 @@ TEST(Calibration, CrossValidationOnTwinDataPredictsTheLeftOutCell) {
   EXPECT_NE(text.find("refits that moved the coefficients: 3 of 3\n"), std::string::npos) << text;
 }
 
+// [model] values are applied to the model the fit runs: a twin experiment whose data were made
+// with a non-default viscous heave damping is fitted back only when that value is held fixed, and
+// the written coefficients carry it.
 TEST(Calibration, ModelTableValuesAreHeldDuringTheFit) {
   const Vessel v = bundled_vessel();
   Coefficients truth;

@@ -419,6 +419,10 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // others on the tank: the shipped 4.1 % and P's 7.1 % would both fail it.
   EXPECT_NEAR(after("T_attached_weight", 0), 7.3, 1.0) << r.out;
   EXPECT_NEAR(after("T_attached_weight", 1), 4.8, 0.3) << r.out;
+  // Session 19: T's declaration fitted by calibrate --global-search from the defaults
+  // (variants/U_attached_weight_global.toml, weight 0.37): 6.3 % and tank 4.2 %.
+  EXPECT_NEAR(after("U_attached_weight_global", 0), 6.3, 0.3) << r.out;  // T's 7.3 % would fail
+  EXPECT_NEAR(after("U_attached_weight_global", 1), 4.2, 0.3) << r.out;
 }
 
 // Reference: found while writing the session-9 cross-validation test. A --data directory

@@ -49,9 +49,35 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
   EXPECT_NEAR(good[0].forecast, 0.6747, 0.005);
+  EXPECT_FALSE(good[0].long_run_differs) << good[0].long_run;
+  EXPECT_NEAR(good[0].long_run, 0.6764, 0.005);  // steady: the 1200 s run ends where the 300 s one does
   const std::string md = fit_consistency_markdown(good, e.dt);
-  EXPECT_NE(md.find("**0 metastable, 0 step-sensitive of 1 cells.**"), std::string::npos) << md;
+  EXPECT_NE(md.find("**0 metastable, 0 step-sensitive, 0 long run differs of 1 cells.**"), std::string::npos) << md;
   EXPECT_NE(fit_consistency_markdown(bad, e.dt).find("| metastable"), std::string::npos);
+}
+
+// Reference: session 20 (calibration/README.md, "Session 20"). The shipped set at 0.20 m / 6 m
+// holds 0.53-0.545 m/s from ~120 s to ~400 s: the forecast (steady after 159 s, 0.5304 m/s) and
+// the fit's 300 s window (0.5391) both report that plateau, so neither the metastable nor the
+// step flag can see it. From ~400 s the boat moves to 0.600 m/s and stays there to 1200 s (the
+// second stable speed `balance` finds in this cell): only the long run shows it.
+TEST(FitConsistency, TheLongRunFlagsAPlateauThatForecastAndWindowShare) {
+  Vessel v;
+  Coefficients c;
+  load_parameter_file(default_vessel_path(), false, v, c);
+  load_parameter_file(default_coefficients_path(), true, v, c);
+  EvalOptions e;
+  e.dt = 0.025;
+  const auto rows = fit_consistency(v, c, {{0.20, 6.0}}, {0.5391}, e, 2);
+  ASSERT_EQ(rows.size(), 1u);
+  std::cout << "[measured] shipped set at 0.20 m / 6 m: window 0.5391, forecast " << rows[0].forecast
+            << ", 1200 s run " << rows[0].long_run << " m/s\n";
+  EXPECT_FALSE(rows[0].metastable) << rows[0].forecast;
+  EXPECT_NEAR(rows[0].forecast, 0.5304, 0.005);
+  EXPECT_TRUE(rows[0].long_run_differs);
+  EXPECT_NEAR(rows[0].long_run, 0.600, 0.01);
+  EXPECT_EQ(count_flags(rows).long_run_differs, 1);
+  EXPECT_NE(fit_consistency_markdown(rows, e.dt).find("| long run differs |"), std::string::npos);
 }
 
 }  // namespace

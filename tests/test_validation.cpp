@@ -164,7 +164,13 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // session-14 refit chose its start so: from another start, at cost 89.4, 0.20 m / 8 m was
   // 0.515 m/s in the 300 s window and 0.681 m/s in the forecast. Measured with the shipped fit:
   // all 16 within 1.6 %.)
+  //
+  // Next to them, a 1200 s run from rest (validation.hpp kLongRunDuration): its flag follows the
+  // same 2.5 % rule. Session 20: in the shipped set exactly one cell, 0.20 m / 6 m, is a plateau
+  // that forecast and window both report (0.530 / 0.539 m/s) and the boat leaves after ~400 s
+  // for 0.600 m/s (+13 %); the other 15 long runs are within 0.5 % of their forecasts.
   ASSERT_EQ(j["forecast_consistency"].size(), 16u);
+  int leaves = 0;
   for (const auto& f : j["forecast_consistency"]) {
     ASSERT_TRUE(f["forecast_mps"].is_number()) << f.dump();
     const double d = f["rel_difference"];
@@ -172,7 +178,19 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
     EXPECT_FALSE(f["metastable"].get<bool>()) << f.dump();
     if (std::abs(f["wave_height_m"].get<double>() - 0.25) < 1e-9 && std::abs(f["wavelength_m"].get<double>() - 8) < 1e-9)
       EXPECT_LT(std::abs(d), 0.025) << f.dump();
+    ASSERT_TRUE(f["long_run_mps"].is_number()) << f.dump();
+    const double dl = f["long_run_rel_difference"];
+    EXPECT_NEAR(dl, f["long_run_mps"].get<double>() / f["forecast_mps"].get<double>() - 1.0, 1e-12);
+    EXPECT_EQ(f["long_run_differs"].get<bool>(), std::abs(dl) > 0.025) << f.dump();
+    leaves += f["long_run_differs"].get<bool>();
+    if (std::abs(f["wave_height_m"].get<double>() - 0.20) < 1e-9 && std::abs(f["wavelength_m"].get<double>() - 6) < 1e-9) {
+      EXPECT_TRUE(f["long_run_differs"].get<bool>()) << f.dump();
+      EXPECT_NEAR(f["long_run_mps"].get<double>(), 0.600, 0.01) << f.dump();
+    } else {
+      EXPECT_LT(std::abs(dl), 0.01) << f.dump();
+    }
   }
+  EXPECT_EQ(leaves, 1);
   // T_S and R_hull over the CFD's own window (wave periods 5-12 from rest), from the same runs:
   // one row per Table 9 cell, the boat still speeding up there (thrust above resistance, speed
   // below its steady value), and the missing cell 0.15 m / 12 m without a reference.

@@ -198,13 +198,17 @@ int run_calibrate(const CalibrateOptions& o) {
                 n ? 100 * s / n : 0.0, 100 * mx, n, used ? "" : ", not fitted");
   }
   const FitConsistencyCounts flags = count_flags(consistency);
-  const int meta = flags.metastable, step = flags.step_sensitive;
-  std::printf("  consistency: %d metastable, %d step-sensitive of %zu CFD cells (REPORT.md)\n", meta, step,
-              consistency.size());
+  const int meta = flags.metastable, step = flags.step_sensitive, lng = flags.long_run_differs;
+  std::printf("  consistency: %d metastable, %d step-sensitive, %d long run differs of %zu CFD cells (REPORT.md)\n",
+              meta, step, lng, consistency.size());
   if (meta + step > 0)
     std::fprintf(stderr, "wavecat calibrate: warning: %d of %zu cells' forecasts do not report the state the fit saw "
                  "(%d metastable, %d step-sensitive; REPORT.md, 'Consistency of the fit'): the fit describes the "
                  "window or the step there, not the boat\n", meta + step, consistency.size(), meta, step);
+  if (lng > 0)
+    std::fprintf(stderr, "wavecat calibrate: note: in %d of %zu cells a %.0f s run ends more than %.1f %% from the "
+                 "forecast (REPORT.md, 'Consistency of the fit'): forecast and fit there describe a plateau the boat "
+                 "leaves later\n", lng, consistency.size(), kLongRunDuration, 100 * kMetastableTolerance);
   std::printf("  written: %s, %s\n", out.c_str(), report.c_str());
   return 0;
 }
@@ -386,7 +390,10 @@ int run_validate(const ValidateOptions& o) {
       j["forecast_consistency"].push_back({{"wave_height_m", f.wave_height}, {"wavelength_m", f.wavelength},
                                           {"window_mps", num_or_null(f.window)}, {"forecast_mps", num_or_null(f.forecast)},
                                           {"rel_difference", num_or_null(f.relative_difference)},
-                                          {"metastable", f.metastable}, {"error", f.error}});
+                                          {"metastable", f.metastable},
+                                          {"long_run_mps", num_or_null(f.long_run)},
+                                          {"long_run_rel_difference", num_or_null(f.long_run_difference)},
+                                          {"long_run_differs", f.long_run_differs}, {"error", f.error}});
     j["checks"] = nlohmann::ordered_json::array();
     for (const auto& ck : r.checks)
       j["checks"].push_back({{"name", ck.name}, {"value", num_or_null(ck.value)}, {"limit", ck.limit}, {"pass", ck.pass}});

@@ -103,23 +103,33 @@ CaseSpec cell_case(const Vessel& v, const Coefficients& c, double H, double L, c
 
 }  // namespace
 
+double long_run_velocity(const Vessel& v, const Coefficients& c, double wave_height, double wavelength,
+                         EvalOptions e) {
+  e.duration = kLongRunDuration;
+  const CellOutput co = evaluate_cell(v, c, wave_height, wavelength, e);
+  if (!co.ok) throw std::runtime_error(co.error);
+  return co.velocity;
+}
+
 std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficients& c,
                                                const std::vector<std::pair<double, double>>& cells,
                                                const std::vector<double>& window,
                                                const EvalOptions& eval, int threads) {
   const int n = static_cast<int>(cells.size());
   std::vector<FitConsistencyRow> rows(cells.size());
-  std::vector<double> v_full(cells.size()), v_half(cells.size());
-  parallel_for(2 * n, threads, [&](int k) {
-    const int i = k / 2;
+  std::vector<double> v_full(cells.size()), v_half(cells.size()), v_long(cells.size());
+  // The long runs first: each is ~5-10 forecasts' work, so the threads finish together.
+  parallel_for(3 * n, threads, [&](int k) {
+    const int i = k < n ? k : (k - n) / 2;
     CaseSpec cs = cell_case(v, c, cells[i].first, cells[i].second, eval);
-    if (k % 2) cs.run.dt *= 0.5;
+    const bool half = k >= n && (k - n) % 2 == 1;
+    if (half) cs.run.dt *= 0.5;
     double V = std::nan("");
     try {
-      V = forecast(cs).summary.velocity_mean;
+      V = k < n ? long_run_velocity(v, c, cells[i].first, cells[i].second, eval) : forecast(cs).summary.velocity_mean;
     } catch (const std::exception&) {
     }
-    (k % 2 ? v_half : v_full)[i] = V;
+    (k < n ? v_long : half ? v_half : v_full)[i] = V;
   });
   for (int i = 0; i < n; ++i) {
     FitConsistencyRow& r = rows[i];
@@ -130,6 +140,8 @@ std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficien
     r.forecast_half = v_half[i];
     r.metastable = !(std::abs(r.forecast - r.window) <= kMetastableTolerance * std::abs(r.window));
     r.step_sensitive = !(std::abs(r.forecast_half - r.forecast) <= kStepSensitiveTolerance * std::abs(r.forecast_half));
+    r.long_run = v_long[i];
+    r.long_run_differs = !(std::abs(r.long_run - r.forecast) <= kMetastableTolerance * std::abs(r.forecast));
   }
   return rows;
 }
@@ -139,6 +151,7 @@ FitConsistencyCounts count_flags(const std::vector<FitConsistencyRow>& rows) {
   for (const auto& r : rows) {
     n.metastable += r.metastable;
     n.step_sensitive += r.step_sensitive;
+    n.long_run_differs += r.long_run_differs;
   }
   return n;
 }
@@ -151,17 +164,24 @@ std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows,
                 "Does the fitted set describe the states `forecast` reports? At every CFD V_C cell: the fixed-window V_C "
                 "the fit saw, the forecast's (warm start, steady detection) at dt = %g s and at dt/2. Flagged: "
                 "metastable (forecast and window differ by more than %.1f %%: the window fitted a plateau the boat "
-                "leaves) and step-sensitive (dt and dt/2 differ by more than %.0f %%: the step picks the state). "
-                "**%d metastable, %d step-sensitive of %zu cells.**\n\n",
-                dt, 100 * kMetastableTolerance, 100 * kStepSensitiveTolerance, n.metastable, n.step_sensitive,
-                rows.size());
+                "leaves), step-sensitive (dt and dt/2 differ by more than %.0f %%: the step picks the state) and "
+                "long run differs (a %.0f s run from rest ends more than %.1f %% from the forecast: forecast and fit "
+                "describe a plateau the boat leaves later; calibration/README.md, \"Session 20\"). "
+                "**%d metastable, %d step-sensitive, %d long run differs of %zu cells.**\n\n",
+                dt, 100 * kMetastableTolerance, 100 * kStepSensitiveTolerance, kLongRunDuration,
+                100 * kMetastableTolerance, n.metastable, n.step_sensitive, n.long_run_differs, rows.size());
   s += b;
-  s += "| H (m) | lambda (m) | window (m/s) | forecast (m/s) | forecast at dt/2 (m/s) | flag |\n|---|---|---|---|---|---|\n";
+  std::snprintf(b, sizeof b,
+                "| H (m) | lambda (m) | window (m/s) | forecast (m/s) | forecast at dt/2 (m/s) | %.0f s run (m/s) | flag |\n"
+                "|---|---|---|---|---|---|---|\n",
+                kLongRunDuration);
+  s += b;
   for (const auto& r : rows) {
     std::string flag = r.metastable ? "metastable" : "";
     if (r.step_sensitive) flag += flag.empty() ? "step-sensitive" : ", step-sensitive";
-    std::snprintf(b, sizeof b, "| %.2f | %g | %.4f | %.4f | %.4f | %s |\n", r.wave_height, r.wavelength, r.window,
-                  r.forecast, r.forecast_half, flag.c_str());
+    if (r.long_run_differs) flag += flag.empty() ? "long run differs" : ", long run differs";
+    std::snprintf(b, sizeof b, "| %.2f | %g | %.4f | %.4f | %.4f | %.4f | %s |\n", r.wave_height, r.wavelength,
+                  r.window, r.forecast, r.forecast_half, r.long_run, flag.c_str());
     s += b;
   }
   return s;
@@ -224,7 +244,19 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     std::vector<std::pair<double, double>> fc_hl;
     for (const auto& p : ref.cfd_velocity) fc_hl.push_back({p.wave_height_m, p.wavelength_m});
     std::vector<ForecastConsistencyRow> rows(fc_hl.size());
-    parallel_for(static_cast<int>(fc_hl.size()), opt.threads, [&](int k) {
+    const int nf = static_cast<int>(fc_hl.size());
+    std::vector<double> v_long(fc_hl.size(), std::nan(""));
+    // The long runs first (each ~5-10 forecasts' work), then the forecasts.
+    parallel_for(2 * nf, opt.threads, [&](int kk) {
+      if (kk < nf) {
+        try {
+          v_long[kk] = long_run_velocity(v, c, fc_hl[kk].first, fc_hl[kk].second, opt.eval);
+        } catch (const std::exception&) {
+        }
+        if (opt.run_done) opt.run_done();
+        return;
+      }
+      const int k = kk - nf;
       ForecastConsistencyRow& r = rows[k];
       r.wave_height = fc_hl[k].first;
       r.wavelength = fc_hl[k].second;
@@ -244,6 +276,13 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
       r.metastable = std::isfinite(r.relative_difference) &&
                      std::abs(r.relative_difference) > kMetastableTolerance;
     });
+    for (int k = 0; k < nf; ++k) {
+      ForecastConsistencyRow& r = rows[k];
+      r.long_run = v_long[k];
+      r.long_run_difference = (r.long_run - r.forecast) / r.forecast;
+      r.long_run_differs = std::isfinite(r.long_run_difference) &&
+                           std::abs(r.long_run_difference) > kMetastableTolerance;
+    }
     rep.forecast_consistency = rows;
   }
 
@@ -594,22 +633,39 @@ std::string format_validation(const ValidationReport& r) {
     o << b;
   }
   if (!r.forecast_consistency.empty()) {
-    int n_meta = 0;
-    for (const auto& f : r.forecast_consistency) n_meta += f.metastable;
-    o << "\nforecast vs the fixed window (CFD cells; forecast = warm start + steady detection)\n";
-    o << "  H (m)  lambda (m) window (m/s) forecast (m/s)   diff  steady after\n";
+    int n_meta = 0, n_long = 0;
     for (const auto& f : r.forecast_consistency) {
+      n_meta += f.metastable;
+      n_long += f.long_run_differs;
+    }
+    std::snprintf(b, sizeof b,
+                  "\nforecast vs the fixed window and a %.0f s run (CFD cells; forecast = warm start + steady detection;\n"
+                  "long run = from rest at the same step, mean of its last encounter periods)\n",
+                  kLongRunDuration);
+    o << b;
+    std::snprintf(b, sizeof b, "  H (m)  lambda (m) window (m/s) forecast (m/s)   diff  steady after  %.0f s run (m/s)   diff\n",
+                  kLongRunDuration);
+    o << b;
+    for (const auto& f : r.forecast_consistency) {
+      std::string lr = std::isfinite(f.long_run) ? "" : "   failed";
+      if (std::isfinite(f.long_run)) {
+        char c[64];
+        std::snprintf(c, sizeof c, "%17.4f %+6.1f%%", f.long_run, 100 * f.long_run_difference);
+        lr = c;
+      }
       if (std::isfinite(f.forecast))
-        std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4f %14.4f %+6.1f%%  %s%s\n", f.wave_height, f.wavelength, f.window,
+        std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4f %14.4f %+6.1f%%  %-12s%s%s%s\n", f.wave_height, f.wavelength, f.window,
                       f.forecast, 100 * f.relative_difference,
                       f.steady ? (std::to_string(static_cast<int>(std::lround(f.time_to_steady))) + " s").c_str() : "not steady",
-                      f.metastable ? "   <- metastable: the forecast stopped on a plateau or slow creep the window has left" : "");
+                      lr.c_str(),
+                      f.metastable ? "   <- metastable: the forecast stopped on a plateau or slow creep the window has left" : "",
+                      f.long_run_differs ? "   <- the boat leaves this plateau later (long run)" : "");
       else
         std::snprintf(b, sizeof b, "  %-6.2f %-10g %12.4f   forecast failed: %s\n", f.wave_height, f.wavelength, f.window, f.error.c_str());
       o << b;
     }
-    std::snprintf(b, sizeof b, "  %d of %zu cells differ by more than %.1f %%\n", n_meta, r.forecast_consistency.size(),
-                  100 * kMetastableTolerance);
+    std::snprintf(b, sizeof b, "  %d of %zu cells differ by more than %.1f %% from the window, %d from the %.0f s run\n", n_meta,
+                  r.forecast_consistency.size(), 100 * kMetastableTolerance, n_long, kLongRunDuration);
     o << b;
   }
   o << "\nChecks\n";

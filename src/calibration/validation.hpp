@@ -97,6 +97,14 @@ struct ForecastConsistencyRow {
   double time_to_steady = 0;  ///< s
   double relative_difference = 0;
   bool metastable = false;    ///< |difference| > kMetastableTolerance
+  /// V_C of a kLongRunDuration run from rest (mean of its last average_periods encounter
+  /// periods), m/s; NaN when it failed. Where it differs from the forecast by more than
+  /// kMetastableTolerance (long_run_differs), forecast and window both stop on a plateau that
+  /// the boat leaves later: the steady detector cannot tell a slow saddle-node "ghost" from a
+  /// steady state, only a longer run can.
+  double long_run = std::nan("");
+  double long_run_difference = std::nan("");  ///< (long_run - forecast) / forecast
+  bool long_run_differs = false;
   std::string error;
 };
 /// One CFD cell's T_S and R_hull (Tables 9, 10) against the model's means over the CFD's own
@@ -112,6 +120,18 @@ struct StartupWindowRow {
 
 /// 2.5 %: above the slow wander of a steady cell (~2 %), below the gap between branches.
 constexpr double kMetastableTolerance = 0.025;
+/// Simulated time of the long run that checks a forecast's steady state, s: four times the fit's
+/// 300 s window. Session 20: the shipped set at 0.20 m / 6 m holds 0.53-0.545 m/s from ~120 s to
+/// ~400 s, which the forecast (steady after 159 s) and the 300 s window both report, then moves to
+/// 0.600 m/s by ~480 s and stays there to 1200 s; in the other 15 cells a 700 s run is within
+/// 0.41 % of the forecast. A plateau that lasts longer than this run is not caught. One run of
+/// 1200 s at 0.025 s is ~190,000 right-hand sides (~0.15 s).
+constexpr double kLongRunDuration = 1200.0;
+/// V_C of the fit's fixed-window run (evaluate_cell: from rest, mean over the last
+/// e.average_periods encounter periods ending at the last step) with the duration set to
+/// kLongRunDuration, m/s. Throws std::runtime_error with the cell's error when the run fails.
+double long_run_velocity(const Vessel& v, const Coefficients& c, double wave_height, double wavelength,
+                         EvalOptions e);
 /// 1 %: the forecast's time-step budget (tests/test_dynamics.cpp, all 16 paper cells).
 constexpr double kStepSensitiveTolerance = 0.01;
 
@@ -127,8 +147,13 @@ struct FitConsistencyRow {
   double forecast_half = 0;   ///< forecast at dt/2, m/s (NaN if it failed)
   bool metastable = false;    ///< |forecast - window| > kMetastableTolerance window
   bool step_sensitive = false;  ///< |forecast_half - forecast| > kStepSensitiveTolerance forecast_half
+  /// long_run_velocity at the run's dt, m/s (NaN if it failed), and whether it differs from the
+  /// forecast by more than kMetastableTolerance: fit and forecast then agree on a plateau that the
+  /// boat leaves later (ForecastConsistencyRow::long_run).
+  double long_run = std::nan("");
+  bool long_run_differs = false;
 };
-/// The rows for the given cells (H, lambda) with coefficients c; 2 forecasts per cell on
+/// The rows for the given cells (H, lambda) with coefficients c; 2 forecasts and one long run per cell on
 /// `threads` threads, in cell order (deterministic). `window` holds the fit's V_C per cell.
 std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficients& c,
                                                const std::vector<std::pair<double, double>>& cells,
@@ -137,7 +162,7 @@ std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficien
 /// How many of the rows are flagged metastable and step-sensitive (the summary line of both the
 /// report section and calibrate's warning).
 struct FitConsistencyCounts {
-  int metastable = 0, step_sensitive = 0;
+  int metastable = 0, step_sensitive = 0, long_run_differs = 0;
 };
 FitConsistencyCounts count_flags(const std::vector<FitConsistencyRow>& rows);
 /// The Markdown section calibrate appends to REPORT.md for these rows.

@@ -551,3 +551,36 @@ TEST(LongSwell, TheHullRidesASixMetreSwellWithoutBeingCalledDiverged) {
   const Summary s = forecast(cs).summary;
   EXPECT_NEAR(s.heave_amplitude, 3.0, 0.15);
 }
+
+namespace wavecat {
+namespace {
+
+// Reference: session 20, the shipped coefficients at 0.20 m / 6 m (calibration/README.md,
+// "Session 20"): from rest the boat holds a 0.53-0.545 m/s plateau from ~120 s to ~400 s (the
+// steady checks pass from ~160 s), then moves to 0.600 m/s, where it stays to 1200 s. A run to
+// the end (simulate) must report that end state and say it has been steady only since the
+// move, not average from the first passing check (0.582 m/s "steady after 164 s" up to session 19).
+TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.20;
+  cs.wave.wavelength = 6.0;
+  const Model m = build_model(cs.vessel, cs.coef, cs.wave, cs.build);
+  RunOptions o = cs.run;
+  o.duration = 1200.0;
+  o.stop_when_steady = false;
+  const Summary s = run(m, rest_state(m), o);
+  std::cout << "[measured] 1200 s run: V " << s.velocity_mean << " m/s over " << s.periods_averaged
+            << " periods, steady since " << s.time_to_steady << " s\n";
+  EXPECT_NEAR(s.velocity_mean, 0.600, 0.01);
+  EXPECT_EQ(s.periods_averaged, 12);
+  EXPECT_TRUE(s.steady);
+  EXPECT_GT(s.time_to_steady, 450.0);  // the checks broke while the boat left the plateau
+  EXPECT_LT(s.time_to_steady, 700.0);
+  // The forecast (stops at its first steady window) reports the plateau.
+  EXPECT_NEAR(forecast(cs).summary.velocity_mean, 0.5304, 0.005);
+}
+
+}  // namespace
+}  // namespace wavecat

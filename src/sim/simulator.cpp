@@ -196,6 +196,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   if (opt.observer) opt.observer(s, out);
 
   int steady_index = -1;  // index of the first period of the averaging window
+  // Runs to the end (stop_when_steady false): the latest unbroken stretch of passing steady
+  // checks (index of its first block, and when it was first seen); a failing check ends it.
+  int stretch_index = -1, checked_n = -1;
+  double stretch_time = -1.0;
   // The averaging window covers at least the three detection blocks.
   const int window_periods = std::max(opt.average_periods, 3 * kSteadyBlockPeriods);
   double stop_contact_since[2] = {-1, -1};
@@ -337,7 +341,9 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     // too; the averaging window then starts at the first of those three blocks.
     const int n = static_cast<int>(periods.size());
     constexpr int B = kSteadyBlockPeriods;
-    if (steady_index < 0 && n >= 3 * B && periods[n - 3 * B].t0 >= ramp_end) {
+    const bool check = opt.stop_when_steady ? steady_index < 0 : n != checked_n;
+    if (check && n >= 3 * B && periods[n - 3 * B].t0 >= ramp_end) {
+      checked_n = n;
       // Self-propelled: the speed must settle; towed (speed imposed): the total thrust.
       const bool towed = std::isfinite(m.switches.tow_speed);
       auto block = [&](int first) {
@@ -357,10 +363,18 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
         remaining = std::abs(d2 * r / (1.0 - r));
       }
       const double tol = opt.steady_tolerance * scale;
-      if (std::abs(d1) <= tol && std::abs(d2) <= tol && remaining <= tol) {
-        steady_index = n - 3 * B;
-        sum.steady = true;
-        sum.time_to_steady = periods[n - 1].t1;
+      const bool pass = std::abs(d1) <= tol && std::abs(d2) <= tol && remaining <= tol;
+      if (opt.stop_when_steady) {
+        if (pass) {
+          steady_index = n - 3 * B;
+          sum.steady = true;
+          sum.time_to_steady = periods[n - 1].t1;
+        }
+      } else if (!pass) {
+        stretch_index = -1;
+      } else if (stretch_index < 0) {
+        stretch_index = n - 3 * B;
+        stretch_time = periods[n - 1].t1;
       }
     }
     if (opt.stop_when_steady && steady_index >= 0 &&
@@ -410,9 +424,21 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       throw WaveLocked(b);
     }
   }
-  if (steady_index >= 0 && n > steady_index) {
+  if (!opt.stop_when_steady) {
+    // A run to the end reports its end: the last window_periods whole periods after the ramp,
+    // and steady when the checks have passed without a break since stretch_time. (Up to session
+    // 19 it averaged from the first passing check to the end and called the run steady from
+    // then on: a 1200 s run at 0.20 m / 6 m, on a 0.53 m/s plateau from 159 s and at 0.600 m/s
+    // from ~500 s, reported 0.582 m/s "steady after 164 s".)
+    sum.steady = stretch_index >= 0;
+    sum.time_to_steady = sum.steady ? stretch_time : -1.0;
+    last = n;
+    int after_ramp = 0;
+    while (after_ramp < n && periods[after_ramp].t0 < ramp_end) ++after_ramp;
+    first = std::max(after_ramp, n - window_periods);
+  } else if (steady_index >= 0 && n > steady_index) {
     first = steady_index;
-    last = opt.stop_when_steady ? std::min(n, steady_index + window_periods) : n;
+    last = std::min(n, steady_index + window_periods);
   } else {
     // Not steady (or steady detected too late for a window): average the last periods, none of
     // them inside the wave ramp (a 3 s run used to report the mean of a ramp period; a run too

@@ -54,7 +54,11 @@ struct RunOptions {
   /// before they settle; at 240 s 16 of the 280 in-range cases of the 1,000-case benchmark sweep
   /// (H 0.15-0.30 m, lambda 6-12 m) ended "not steady", at 360 s none (docs/development-log.md, Speed).
   double duration = 360.0;
-  bool stop_when_steady = true; ///< forecast: stop once the averaging window after steady is done
+  /// forecast: stop once the averaging window after steady is done (the means are over that
+  /// window). false: run for the whole duration; the means are over the last average_periods
+  /// whole periods (at least 12) and `steady` says whether the steady checks have held without a
+  /// break up to the end (time_to_steady: since when).
+  bool stop_when_steady = true;
   /// Whole encounter periods averaged, starting with the three 4-period blocks that showed the
   /// speed steady (so at least 12). The response has period-2 and -4 subharmonics and a slow
   /// wander of up to ~1 % in some cells; 12 periods keep the window-to-window scatter near 0.3 %.

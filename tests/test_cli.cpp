@@ -126,6 +126,47 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
   std::remove(malformed.c_str());
 }
 
+// Reference: the session-20 review of the other commands' bad input. Each case fails at once,
+// before any forecast, with one line that names the option (and the allowed range where a number
+// was malformed), and writes nothing: the review found `calibrate --out /dev/null` writing
+// /dev/REPORT.md, `calibrate --out /proc/x.toml` failing only after a 20 s fit (root may "write"
+// /proc by access()), sweep's "'nan' is not a finite number" without the range, a --sea-states
+// height named as --wave-height, and validate/calibrate file errors without their option.
+TEST(Cli, OtherCommandsNameTheOptionAndTheAllowedRangeBeforeAnyWork) {
+  const std::string dir = temp_path("opt_errors");
+  std::filesystem::create_directories(dir);
+  const std::string csv = dir + "/r.csv", seas = dir + "/seas.csv";
+  { std::ofstream(seas) << "wave_height_m,wavelength_m,heading,weight\n5,8,head,1\n"; }
+  struct Case {
+    std::string args, names;
+  };
+  const std::vector<Case> cases = {
+      {"calibrate --quiet --out /dev/null", "--out /dev/null: not a regular file, so the report has no default place"},
+      {"calibrate --quiet --out /proc/wavecat_x.toml", "--out /proc/wavecat_x.toml: cannot write file (directory /proc"},
+      {"optimise --vary foil1.x=0.2:1 --wave-height 0.2 --wavelength 8 --out-vessel /proc/wavecat_x.toml",
+       "--out-vessel /proc/wavecat_x.toml: cannot write file"},
+      {"calibrate --quiet --start /nonexistent.toml --out " + quote(dir + "/c.toml"), "--start /nonexistent.toml: file not found"},
+      {"calibrate --quiet --config /nonexistent.toml --out " + quote(dir + "/c.toml"), "--config /nonexistent.toml: file not found"},
+      {"validate --thresholds /nonexistent.toml", "--thresholds /nonexistent.toml: file not found"},
+      {"validate --coefficients /nonexistent.toml", "--coefficients /nonexistent.toml: file not found"},
+      {"sweep --wave-height nan --wavelength 8 --out " + quote(csv), "'nan' is not a finite number (allowed: a number >= 0 m"},
+      {"sweep --wave-height 0.2 --wavelength abc --out " + quote(csv), "(allowed: [0.5, 1000] m)"},
+      {"sweep --vary foil1.chord=nan --wave-height 0.2 --wavelength 8 --out " + quote(csv), "(allowed: [0.05, 2] m)"},
+      {"sweep --sea-states " + quote(seas) + " --out " + quote(csv), "--sea-states line 2: wave_height_m = 5: must be"},
+  };
+  for (const Case& c : cases) {
+    const Result r = wavecat(c.args);
+    SCOPED_TRACE("wavecat " + c.args + "\nstderr: " + r.err);
+    EXPECT_GT(r.status, 0);
+    EXPECT_EQ(lines_of(r.err).size(), 1u);
+    EXPECT_NE(r.err.find(c.names), std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists("/dev/REPORT.md"));
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c.toml"));
+  std::filesystem::remove_all(dir);
+}
+
 // Reference: `simulate` writes through F.tmp and renames (cli.cpp), so a failed run — rejected
 // input, or an error raised after the temporary file was opened (a duration too short for one
 // encounter period) — leaves neither F nor F.tmp, and does not clobber an existing F.

@@ -169,6 +169,12 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // same 2.5 % rule. Session 20: in the shipped set exactly one cell, 0.20 m / 6 m, is a plateau
   // that forecast and window both report (0.530 / 0.539 m/s) and the boat leaves after ~400 s
   // for 0.600 m/s (+13 %); the other 15 long runs are within 0.5 % of their forecasts.
+  // Every value names its unit (session-20 review: the JSON had none).
+  EXPECT_EQ(j["datasets"]["cfd_velocity"]["unit"], "m/s");
+  EXPECT_EQ(j["datasets"]["cfd_thrust"]["unit"], "N");
+  EXPECT_EQ(j["datasets"]["cfd_resistance"]["unit"], "N");
+  EXPECT_EQ(j["datasets"]["tank_velocity"]["unit"], "m/s");
+  EXPECT_TRUE(j["units"].contains("tank_validation"));
   ASSERT_EQ(j["forecast_consistency"].size(), 16u);
   int leaves = 0;
   for (const auto& f : j["forecast_consistency"]) {
@@ -298,6 +304,14 @@ TEST(Validate, ThresholdsFile) {
   std::string m = error_of("cfd_velocity_mean_abs = 0.05\ntank_velocity = 0.05\n");
   EXPECT_EQ(m.rfind(p + ":2:17: unknown key 'tank_velocity'", 0), 0u) << m;
   EXPECT_NE(error_of("cfd_velocity_mean_abs = -1\n"), "");
+  // A limit left out is an error naming it, not a built-in value the file does not show
+  // (session-20 review: a file without cfd_thrust_mean_abs was checked at 15 %).
+  m = error_of("cfd_velocity_mean_abs = 0.05\ntank_velocity_mean_abs = 0.05\nholdout_tank_mean_abs = 0.08\n"
+               "cfd_resistance_mean_abs = 0.15\ntrends = true\n");
+  EXPECT_EQ(m.rfind(p + ": missing key 'cfd_thrust_mean_abs'", 0), 0u) << m;
+  EXPECT_EQ(error_of("cfd_velocity_mean_abs = 0.05\ntank_velocity_mean_abs = 0.05\nholdout_tank_mean_abs = 0.08\n"
+                     "cfd_thrust_mean_abs = 0.15\ncfd_resistance_mean_abs = 0.15\ntrends = true\n"),
+            "");  // cross_validation_mean_abs stays optional
   // An empty (truncated) file is an error, not the built-in thresholds (session-11 review).
   m = error_of("# nothing\n");
   EXPECT_EQ(m.rfind(p + ": sets no thresholds", 0), 0u) << m;

@@ -107,6 +107,10 @@ int threads_or_default(int t) {
 }
 
 int run_calibrate(const CalibrateOptions& o) {
+  // A missing or wrong path is named with the option that gave it (as forecast --vessel does).
+  if (!o.config.empty()) require_regular_file(o.config, "--config");
+  if (!o.start_file.empty()) require_regular_file(o.start_file, "--start");
+  if (!o.vessel_file.empty()) require_regular_file(o.vessel_file, "--vessel");
   CalibrationConfig cfg = load_calibration_config(o.config.empty() ? default_calibration_config_path() : o.config);
   for (const auto& note : cfg.omitted_notes) warn("wavecat calibrate: warning: " + note);
   if (o.global_search < 0 || o.global_search > 100000)
@@ -147,6 +151,11 @@ int run_calibrate(const CalibrateOptions& o) {
   // directory, a read-only file); then both files are written together or neither is.
   // `--start F --out F` continues a fit in place, as asked, whoever wrote F (io/files.hpp).
   if (!o.start_file.empty() && same_file(out, o.start_file)) permit_replacing(out);
+  // The report's default place is beside the coefficients; a device or descriptor (/dev/null,
+  // /dev/stdout) has no "beside": `--out /dev/null` wrote /dev/REPORT.md.
+  if (o.report.empty() && resolve_output(out, "--out").in_place)
+    throw std::invalid_argument("--out " + out + ": not a regular file, so the report has no default place "
+                                "beside it; give --report FILE as well");
   resolve_output(out, "--out");
   resolve_output(report, "--report");
   if (same_file(out, report))
@@ -157,6 +166,13 @@ int run_calibrate(const CalibrateOptions& o) {
   {
     const InterruptNotice notice("wavecat calibrate: interrupted after ", static_cast<std::size_t>(cfg.max_iterations),
                                  " iterations; nothing written (" + out + " and " + report + " unchanged)");
+    // The first iteration line comes after the start point's Jacobian (~10 s): say what runs.
+    if (!quiet) {
+      std::fprintf(stderr, "calibrate: fitting %zu coefficients%s; the first iteration line follows the start "
+                   "point's Jacobian (1 + 2 x %zu forecasts per reference cell)\n",
+                   cfg.parameters.size(), o.global_search > 0 ? " after the global search" : "", cfg.parameters.size());
+      std::fflush(stderr);
+    }
     r = calibrate(v, start, ref, cfg, fo);
     // Is the fitted set one whose forecasts report the states it was fitted to (REPORT.md)?
     std::vector<std::pair<double, double>> cells;
@@ -218,6 +234,11 @@ nlohmann::ordered_json num_or_null(double x) {
 }
 
 int run_validate(const ValidateOptions& o) {
+  if (!o.config.empty()) require_regular_file(o.config, "--config");
+  if (!o.thresholds.empty()) require_regular_file(o.thresholds, "--thresholds");
+  if (!o.vessel_file.empty()) require_regular_file(o.vessel_file, "--vessel");
+  if (!o.coefficients_file.empty() && o.coefficients_file != kNoCoefficientsFile)
+    require_regular_file(o.coefficients_file, "--coefficients");
   const std::string cfg_path = o.config.empty() ? default_calibration_config_path() : o.config;
   const CalibrationConfig cfg = load_calibration_config(cfg_path);
   for (const auto& note : cfg.omitted_notes) warn("wavecat validate: warning: " + note);
@@ -324,8 +345,15 @@ int run_validate(const ValidateOptions& o) {
     j["thresholds"] = vo.thresholds.path;
     j["pass"] = r.pass;
     j["failed"] = r.failed;
+    // Units: each dataset names the unit of its reference and model values; the rest in "units".
+    j["units"] = {{"rel_error", "fraction (0.05 = 5 %), also mean_abs_rel_error and max_abs_rel_error"},
+                  {"tank_validation", "m/s: D, U_D, S, E, U_dt, U_avg, U_SN, U_V, U_coef and the _cfd columns"},
+                  {"cross_validation", "m/s: reference, predicted"},
+                  {"forecast_consistency", "m/s: window_mps, forecast_mps, long_run_mps"},
+                  {"wave_height_m", "m"}, {"wavelength_m", "m"}};
     auto ds_json = [&](const DatasetSummary& d) {
       nlohmann::ordered_json dj;
+      dj["unit"] = d.dataset.find("velocity") != std::string::npos ? "m/s" : "N";
       dj["points"] = d.n;
       dj["mean_abs_rel_error"] = d.mean_abs;
       dj["max_abs_rel_error"] = d.max_abs;

@@ -170,8 +170,9 @@ int cmd_sweep(const SweepOptions& o) {
   } else {
     if (o.wave_height.empty()) throw std::invalid_argument("--wave-height: required (or --sea-states FILE)");
     if (o.wavelength.empty()) throw std::invalid_argument("--wavelength: required (or --sea-states FILE)");
-    spec.wave_heights = parse_value_list(o.wave_height, "--wave-height");
-    spec.wavelengths = parse_value_list(o.wavelength, "--wavelength");
+    spec.wave_heights = parse_value_list(o.wave_height, "--wave-height",
+                                         "a number >= 0 m, at most the breaking limit 0.142 tanh(kh) lambda");
+    spec.wavelengths = parse_value_list(o.wavelength, "--wavelength", "[0.5, 1000] m");
     spec.headings = parse_headings(o.heading);
   }
   validate_sweep_spec(spec);
@@ -194,7 +195,7 @@ int cmd_sweep(const SweepOptions& o) {
         some_fit = true;
         break;
       } catch (const std::invalid_argument& e) {
-        if (first_refusal.empty()) first_refusal = e.what();
+        if (first_refusal.empty()) first_refusal = name_wave_input(e.what(), c.sea);
       }
     }
     if (!some_fit) throw std::invalid_argument(first_refusal + ", for every sea state of the sweep");

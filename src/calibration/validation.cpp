@@ -49,6 +49,13 @@ Thresholds load_thresholds(const std::string& path) {
                                "' (cfd_velocity_mean_abs, tank_velocity_mean_abs, holdout_tank_mean_abs, "
                                "cfd_thrust_mean_abs, cfd_resistance_mean_abs, cross_validation_mean_abs, trends)");
   }
+  // Every limit comes from the file: one left out would be checked against a built-in value the
+  // file does not show (cross_validation_mean_abs is the one optional check).
+  for (const char* k : {"cfd_velocity_mean_abs", "tank_velocity_mean_abs", "holdout_tank_mean_abs",
+                        "cfd_thrust_mean_abs", "cfd_resistance_mean_abs", "trends"})
+    if (!tbl.contains(k))
+      throw std::runtime_error(path + ": missing key '" + k + "' (every threshold is set in the file; "
+                               "only cross_validation_mean_abs may be left out)");
   return t;
 }
 

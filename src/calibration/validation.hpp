@@ -29,7 +29,8 @@ struct Thresholds {
 };
 
 std::string default_thresholds_path();  ///< data_root() + "/calibration/thresholds.toml"
-/// Throws std::runtime_error "FILE:LINE:COL: message" (unknown keys, non-numbers, limits <= 0).
+/// Throws std::runtime_error "FILE:LINE:COL: message" (unknown keys, non-numbers, limits <= 0) or
+/// "FILE: missing key ..." (every limit but cross_validation_mean_abs must be in the file).
 Thresholds load_thresholds(const std::string& path);
 
 struct ValidationRow {

@@ -43,11 +43,12 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   return out;
 }
 
-double number_or_throw(std::string_view field, std::string_view whole, const std::string& option) {
+double number_or_throw(std::string_view field, std::string_view whole, const std::string& option,
+                       const std::string& allowed) {
   const auto x = parse_number(field);
   if (!x)
     throw std::invalid_argument(option + " '" + std::string(whole) + "': '" + std::string(trim(field)) +
-                                "' is not a finite number");
+                                "' is not a finite number" + (allowed.empty() ? "" : " (allowed: " + allowed + ")"));
   return *x;
 }
 
@@ -82,7 +83,7 @@ const char* status_name(CaseStatus s) {
 
 // ---- value lists -----------------------------------------------------------------------------
 
-std::vector<double> parse_value_list(std::string_view text, const std::string& option) {
+std::vector<double> parse_value_list(std::string_view text, const std::string& option, const std::string& allowed) {
   const std::string_view t = trim(text);
   if (t.empty()) throw std::invalid_argument(option + ": no value given (V, V1,V2,... or START:STOP:STEP)");
   std::vector<double> out;
@@ -90,9 +91,9 @@ std::vector<double> parse_value_list(std::string_view text, const std::string& o
     const auto parts = split(t, ':');
     if (parts.size() != 3 || t.find(',') != std::string_view::npos)
       throw std::invalid_argument(option + " '" + std::string(t) + "': expected START:STOP:STEP");
-    const double start = number_or_throw(parts[0], t, option);
-    const double stop = number_or_throw(parts[1], t, option);
-    const double step = number_or_throw(parts[2], t, option);
+    const double start = number_or_throw(parts[0], t, option, allowed);
+    const double stop = number_or_throw(parts[1], t, option, allowed);
+    const double step = number_or_throw(parts[2], t, option, "a STEP > 0");
     const std::string what = option + " " + std::string(t);
     if (step <= 0.0) throw std::invalid_argument(what + ": STEP must be > 0");
     if (start > stop) throw std::invalid_argument(what + ": START must be <= STOP");
@@ -110,7 +111,7 @@ std::vector<double> parse_value_list(std::string_view text, const std::string& o
     return out;
   }
   for (const auto f : split(t, ',')) {
-    const double x = number_or_throw(f, t, option);
+    const double x = number_or_throw(f, t, option, allowed);
     // A value listed twice would run the same cases twice (rows that differ only in `case`).
     if (std::find(out.begin(), out.end(), x) != out.end())
       throw std::invalid_argument(option + " '" + std::string(t) + "': " + std::string(trim(f)) + " is listed twice");
@@ -131,7 +132,8 @@ SweepParameter parse_vary(std::string_view text) {
   if (!p) throw std::invalid_argument("--vary " + name + ": unknown parameter (see `wavecat params`)");
   SweepParameter sp;
   sp.name = name;
-  sp.values = parse_value_list(text.substr(eq + 1), "--vary " + name);
+  sp.values = parse_value_list(text.substr(eq + 1), "--vary " + name,
+                               "[" + short_num(p->min) + ", " + short_num(p->max) + "] " + p->unit);
   Vessel v;
   Coefficients c;
   for (const double x : sp.values) {
@@ -329,6 +331,14 @@ std::string one_line(std::string s) {
 }
 }  // namespace
 
+std::string name_wave_input(const std::string& message, const SeaState& s) {
+  const std::string field = "wave.height = ";
+  if (message.rfind(field, 0) != 0) return message;
+  const std::string rest = message.substr(field.size());
+  return s.line > 0 ? "--sea-states line " + std::to_string(s.line) + ": wave_height_m = " + rest
+                    : "--wave-height = " + rest;
+}
+
 CaseOutcome run_case(const SweepSpec& spec, const SweepCase& c) {
   CaseOutcome o;
   try {
@@ -348,7 +358,7 @@ CaseOutcome run_case(const SweepSpec& spec, const SweepCase& c) {
     o.message = one_line(e.what());
   } catch (const std::exception& e) {
     o.status = CaseStatus::Invalid;
-    o.message = one_line(e.what());
+    o.message = one_line(name_wave_input(e.what(), c.sea));
   } catch (...) {
     o.status = CaseStatus::Invalid;
     o.message = "unknown error";

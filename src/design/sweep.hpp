@@ -84,7 +84,9 @@ struct CaseOutcome {
 /// rounded to 15 significant digits when that is closer than 1e-6 STEP (so 0:1:0.1 gives 0.3, not
 /// 0.30000000000000004). Throws std::invalid_argument with a one-line message starting with
 /// `option` for malformed numbers, STEP <= 0, START > STOP or more than kMaxSweepCases values.
-std::vector<double> parse_value_list(std::string_view text, const std::string& option);
+/// `allowed` (optional) is appended to a malformed number's message: "(allowed: [0.5, 1000] m)".
+std::vector<double> parse_value_list(std::string_view text, const std::string& option,
+                                     const std::string& allowed = "");
 
 /// Parses the value of one `--vary NAME=VALUES` and checks every value against the parameter's
 /// allowed range (and integrality). Throws std::invalid_argument naming `--vary NAME` and the
@@ -117,6 +119,10 @@ std::vector<SweepCase> expand_cases(const SweepSpec& spec);
 CaseSpec case_spec(const SweepSpec& spec, const SweepCase& c);
 /// `base` with the sea state's height, wavelength and heading (the wave of case_spec).
 WaveSpec sea_state_wave(const WaveSpec& base, const SeaState& s);
+/// An error message of the wave model (which names its field "wave.height = ...") in the
+/// words of the input it came from: "--sea-states line N: wave_height_m = ..." for a sea state
+/// read from a file, else "--wave-height = ...". Other messages are returned unchanged.
+std::string name_wave_input(const std::string& message, const SeaState& s);
 
 /// Runs one case; never throws for model failures: invalid input -> Invalid, SimulationDiverged
 /// or non-finite results -> Diverged.

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/file.h>
@@ -313,6 +314,15 @@ void require_writable_directory(const std::string& path, const std::string& show
   if (dir.empty()) dir = ".";
   if (::access(dir.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS || errno == EPERM))
     throw std::runtime_error(shown + ": cannot write file (directory " + dir.string() + ": " + std::strerror(errno) + ")");
+  // access() says yes to root everywhere, also in /proc or /sys, where no file can be created:
+  // `calibrate --out /proc/x.toml` fitted for 20 s and failed at the end. So a file is created
+  // there (and removed at once), as the temporary will be.
+  std::string probe = (dir / ".wavecat-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0)
+    throw std::runtime_error(shown + ": cannot write file (directory " + dir.string() + ": " + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 }  // namespace

@@ -131,14 +131,17 @@ int run_calibrate(const CalibrateOptions& o) {
   fo.exclude = o.exclude;
   fo.threads = threads_or_default(o.threads);
   const bool quiet = o.quiet;
-  fo.progress = [quiet](const FitProgress& p) {
+  // The Ctrl-C notice counts the global search's evaluations first, then the iterations.
+  const std::size_t searched = static_cast<std::size_t>(std::max(o.global_search, 0));
+  fo.progress = [quiet, searched](const FitProgress& p) {
     if (!quiet) print_progress(p);
-    InterruptNotice::progress(static_cast<std::size_t>(p.iteration));
+    InterruptNotice::progress(searched + static_cast<std::size_t>(p.iteration));
   };
   fo.global_search_evaluations = o.global_search;
   fo.global_search_seed = o.seed;
   fo.search_progress = [quiet, n = o.global_search](int k, double best, double elapsed) {
-    if (!quiet) {
+    InterruptNotice::progress(static_cast<std::size_t>(k));
+    if (!quiet && (k % 50 == 0 || k == n)) {
       std::fprintf(stderr, "calibrate: global search %5d/%d evaluations  best cost %.6g  elapsed %.1f s\n", k, n, best, elapsed);
       std::fflush(stderr);
     }
@@ -164,8 +167,13 @@ int run_calibrate(const CalibrateOptions& o) {
   FitResult r;
   std::vector<FitConsistencyRow> consistency;
   {
-    const InterruptNotice notice("wavecat calibrate: interrupted after ", static_cast<std::size_t>(cfg.max_iterations),
-                                 " iterations; nothing written (" + out + " and " + report + " unchanged)");
+    const std::size_t iters = static_cast<std::size_t>(cfg.max_iterations);
+    const InterruptNotice notice(
+        "wavecat calibrate: interrupted after ", searched + iters,
+        (searched ? " steps (" + std::to_string(searched) + " global-search evaluations, then up to " +
+                        std::to_string(iters) + " iterations)"
+                  : std::string(" iterations")) +
+            "; nothing written (" + out + " and " + report + " unchanged)");
     // The first iteration line comes after the start point's Jacobian (~10 s): say what runs.
     if (!quiet) {
       std::fprintf(stderr, "calibrate: fitting %zu coefficients%s; the first iteration line follows the start "

@@ -799,7 +799,7 @@ FitResult calibrate(const Vessel& v, const Coefficients& start, const ReferenceS
         s.best = c;
         s.xbest = u;
       }
-      if (s.opt->search_progress && s.n % 50 == 0 && s.n < s.opt->global_search_evaluations)
+      if (s.opt->search_progress && s.n < s.opt->global_search_evaluations)
         s.opt->search_progress(s.n, s.best, std::chrono::duration<double>(std::chrono::steady_clock::now() - s.t0).count());
       return c;
     };

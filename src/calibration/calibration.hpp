@@ -166,7 +166,8 @@ struct FitOptions {
   /// holdout_start values: calibration/README.md, "Session 19").
   int global_search_evaluations = 0;
   unsigned global_search_seed = 1;
-  /// Called every 50 search evaluations and at the end: evaluations, best cost, elapsed s.
+  /// Called after every search evaluation and once more at the end: evaluations, best cost,
+  /// elapsed s (the CLI prints every 50th and counts each for its Ctrl-C notice).
   std::function<void(int, double, double)> search_progress;
 };
 

@@ -151,7 +151,9 @@ TEST(SweepCli, RowsEqualIndividualForecasts) {
   const auto cols = split_csv_line(ls[1]);
   std::vector<std::string> want = {"case", "wave_height_m", "wavelength_m", "heading", "foil1.stiffness"};
   for (const auto& kv : result_fields(ForecastResult{})) want.push_back(kv.first);
+  want.push_back("velocity_std_mps");  // then the rest of forecast --json's keys, in its order
   want.push_back("in_calibration_range");
+  want.push_back("calibration_range_note");
   want.push_back("status");
   want.push_back("message");
   EXPECT_EQ(cols, want);
@@ -205,10 +207,12 @@ TEST(SweepCli, StillWaterRowsAreOkWithEmptyPeriodCells) {
   EXPECT_NEAR(std::strtod(wavy[col("wave_period_s")].c_str(), nullptr), 2.2636, 1e-3);  // 8 m at 10 m depth
 }
 
-// The sweep's defaults (dt, depth, duration, theory) are those of `forecast`.
+// The sweep's defaults (dt, depth, duration, theory) are those of `forecast`, and a row holds every
+// key of `forecast --json` with the same value: with --band the +-1 sigma band too (session 20:
+// velocity_std_mps and calibration_range_note were missing), the note as the same text.
 TEST(SweepCli, SameAsForecastCommand) {
   const fs::path d = scratch();
-  const CliRun s = run_wavecat("sweep --vary foil1.stiffness=300 --wave-height 0.3 --wavelength 8 --duration 30 --out s.csv", d);
+  const CliRun s = run_wavecat("sweep --band --vary foil1.stiffness=300 --wave-height 0.3 --wavelength 8 --duration 30 --out s.csv", d);
   ASSERT_EQ(s.rc, 0) << s.err;
   const CliRun f = run_wavecat("forecast --json --set foil1.stiffness=300 --wave-height 0.3 --wavelength 8 --duration 30", d);
   ASSERT_EQ(f.rc, 0) << f.err;
@@ -218,13 +222,22 @@ TEST(SweepCli, SameAsForecastCommand) {
   const auto cols = split_csv_line(ls[1]);
   const auto row = split_csv_line(ls[2]);
   int compared = 0;
+  for (const auto& [key, value] : j.items())
+    EXPECT_NE(std::find(cols.begin(), cols.end(), key), cols.end()) << key << " has no sweep column";
   for (std::size_t k = 0; k < cols.size(); ++k) {
     if (!j.contains(cols[k]) || cols[k] == "wall_time_ms" || j[cols[k]].is_null()) continue;
+    if (j[cols[k]].is_string()) {
+      EXPECT_EQ(row[k], j[cols[k]].get<std::string>()) << cols[k];
+      ++compared;
+      continue;
+    }
     const double v = j[cols[k]].is_boolean() ? (j[cols[k]].get<bool>() ? 1.0 : 0.0) : j[cols[k]].get<double>();
     EXPECT_EQ(std::strtod(row[k].c_str(), nullptr), v) << cols[k];
     ++compared;
   }
-  EXPECT_GE(compared, 15);
+  EXPECT_GE(compared, 17);
+  const auto band = std::find(cols.begin(), cols.end(), "velocity_std_mps") - cols.begin();
+  EXPECT_GT(std::strtod(row[band].c_str(), nullptr), 0.0);  // the shipped fit has a covariance
 }
 
 TEST(SweepCli, ThreadCountDoesNotChangeTheFile) {
@@ -378,7 +391,10 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
         const double x = std::strtod(f.c_str(), &end);
         char b[64];
         std::snprintf(b, sizeof b, "%.17g", x);
-        row += (row.empty() ? "" : ",") + (!f.empty() && *end == '\0' && f.find('.') != std::string::npos ? std::string(b) : f);
+        const bool number = !f.empty() && *end == '\0' && f.find('.') != std::string::npos;
+        // (text with a comma, the range note, keeps its quotes)
+        const std::string text = f.find(',') != std::string::npos ? "\"" + f + "\"" : f;
+        row += (row.empty() ? "" : ",") + (number ? std::string(b) : text);
       }
       legacy += row + "\n";
     }
@@ -410,16 +426,20 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       const std::string now = sweep_fingerprint(spec, expand_cases(spec));
       EXPECT_NE(ls[0].find("[fingerprint " + now + "]"), std::string::npos) << ls[0] << " / " << now;
       spec.base.run.steady_tolerance = 3e-3;
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "76cdfc85a98be8d3");
-      // A sweep of session 17 with the hull's forward-speed terms off (then a later switch, left
-      // out of the fingerprint at 0; the built-in default is 1 since session 18) still resumes:
-      // the same spec with variant N's coefficients (hull_forward_speed_terms = 0) has the
-      // fingerprint the session-17 build gave it (39b1981dc3f6a011, measured on commit 3203f93
-      // with that session's N file, which had no such key).
+      // Session 20 added the velocity_std_mps and calibration_range_note columns (the rest of
+      // forecast --json's keys) and the --band flag to what is fingerprinted: a new header, so a
+      // new value (76cdfc85a98be8d3 before); files of older builds have the old columns and are
+      // refused as "other columns" whatever their fingerprint.
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "0aaa14496171581b");
+      // The hull's forward-speed terms off (a later switch, left out of the fingerprint at 0; the
+      // built-in default is 1 since session 18): the same spec with variant N's coefficients
+      // (hull_forward_speed_terms = 0) kept the fingerprint the session-17 build gave it
+      // (39b1981dc3f6a011, measured on commit 3203f93 with that session's N file, which had no
+      // such key) until session 20 changed the header (above).
       load_parameter_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants/fitted/N_attached_only.toml", true,
                           spec.base.vessel, spec.base.coef);
       ASSERT_EQ(spec.base.coef.hull_forward_speed_terms, 0.0);
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "39b1981dc3f6a011");
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "2b84f031c3fe4509");
     }
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);

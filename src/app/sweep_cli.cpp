@@ -43,6 +43,7 @@ struct SweepOptions {
   std::string sea_states;
   int threads = 0;  // 0: std::thread::hardware_concurrency()
   bool resume = false;
+  bool band = false;
   std::string out;
   std::string theory = "airy";
   // Defaults of the core structs, which `forecast` uses too (checked by tests/test_sweep.cpp).
@@ -181,6 +182,13 @@ int cmd_sweep(const SweepOptions& o) {
   std::string vessel_path, coef_path;
   spec.base = make_base_case(o, vessel_path, coef_path);
   spec.envelope = coefficients_envelope(o.coefficients_file);  // app/calibrate_cli.cpp
+  if (o.band) {
+    const std::optional<std::string> cf = coefficients_file_in_use(o.coefficients_file);
+    if (cf) spec.band = load_coefficient_covariance(*cf);
+    if (!spec.band || spec.band->names.empty())
+      throw std::invalid_argument("--band: the coefficients file (" + (cf ? *cf : std::string("none")) +
+                                  ") has no [sigma] table, so there is no band to propagate");
+  }
   const std::vector<SweepCase> cases = expand_cases(spec);
   // A duration too short for every sea state of the sweep is bad input, refused before the file
   // is touched (it used to become a file of "invalid" rows); too short for some only, those
@@ -392,6 +400,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run) {
   o->heading_opt = c->add_option("--heading", o->heading, "head | following | head,following");
   c->add_option("--sea-states", o->sea_states, "CSV wave_height_m,wavelength_m,heading,weight (# comments); replaces the three options above");
   c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
+  c->add_flag("--band", o->band, "also compute velocity_std_mps, the +-1 sigma band of V_C from the coefficient covariance (as forecast does; ~17 extra forecasts per case)");
   c->add_flag("--resume", o->resume, "keep the complete rows of an existing --out file with the same header and run the rest");
   c->add_option("--out", o->out, "output CSV file (overwritten unless --resume)")->required();
   add_run_setting_options(c, o->theory, o->depth, o->dt, o->duration, "longest simulated time per case, s");

@@ -364,6 +364,14 @@ CaseOutcome run_case(const SweepSpec& spec, const SweepCase& c) {
     o.message = "unknown error";
   }
   if (o.status != CaseStatus::Ok) o.result = ForecastResult{};
+  // The band, on this worker's thread (one thread: the sweep's workers are the parallelism). A
+  // perturbed run that fails leaves the column empty, as `forecast` prints no band then.
+  if (o.status == CaseStatus::Ok && spec.band) {
+    try {
+      o.velocity_std = velocity_uncertainty(case_spec(spec, c), *spec.band, 1).sigma;
+    } catch (const std::exception&) {
+    }
+  }
   return o;
 }
 
@@ -512,7 +520,10 @@ std::vector<std::string> csv_columns(const SweepSpec& spec) {
   if (!spec.sea_states.empty()) cols.push_back("weight");
   for (const auto& p : spec.parameters) cols.push_back(p.name);
   for (const auto& kv : result_fields(ForecastResult{})) cols.push_back(kv.first);
+  // The rest of `forecast --json`'s keys, in its order (velocity_std_mps empty without --band).
+  cols.push_back("velocity_std_mps");
   cols.push_back("in_calibration_range");
+  cols.push_back("calibration_range_note");
   cols.push_back("status");
   cols.push_back("message");
   return cols;
@@ -552,9 +563,17 @@ std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome
     if (o.status == CaseStatus::Ok) row += format_value(kv.second);
   }
   row += ',';
+  if (o.status == CaseStatus::Ok && std::isfinite(o.velocity_std)) row += format_value(o.velocity_std);
+  row += ',';
   // A property of the sea state, so known for failed cases too.
-  if (spec.envelope)
-    row += outside_envelope(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading).empty() ? "1" : "0";
+  std::string note;
+  if (spec.envelope) {
+    const std::string why = outside_envelope(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading);
+    row += why.empty() ? "1" : "0";
+    note = why.empty() ? "fitted on " + describe_envelope(*spec.envelope) : why;
+  }
+  row += ',';
+  row += csv_quote(note);
   row += ',';
   row += status_name(o.status);
   row += ',';
@@ -574,6 +593,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   };
   auto num = [&](double x) { add(fingerprint_value(x)); };
   add(csv_header(spec));
+  add(spec.band ? "band" : "no band");  // rows with and without velocity_std_mps do not mix
   const CaseSpec& b = spec.base;
   for (const auto& p : parameter_table()) {
     // Older sweeps resume: a switch added after sweeps were first written is left out at 0, the
@@ -677,7 +697,7 @@ std::vector<bool> completed_cases(const SweepSpec& spec, const std::vector<Sweep
     // a row edited or damaged into text would be kept as a finished case (session-13 audit).
     if (st == "ok")
       for (std::size_t k = expect.size(); k + 2 < ncols; ++k)
-        if (!row[k].empty() && !parse_number(row[k]))
+        if (k + 3 != ncols && !row[k].empty() && !parse_number(row[k]))  // (not the range note: text)
           throw std::runtime_error(where + "case " + row[0] + " has " + csv_columns(spec)[k] + " = '" + row[k] +
                                    "', not a number; remove the row (it is then computed again) or the file");
     if (done[idx]) throw std::runtime_error(where + "case " + row[0] + " appears twice");

@@ -12,6 +12,7 @@
 // thread, as soon as the contiguous prefix grows. Each case builds its own model, so every result
 // is bit-identical for any thread count; only wall_time_ms (time measured) differs run to run.
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "calibration/envelope.hpp"
+#include "calibration/uncertainty.hpp"
 #include "sim/forecast.hpp"
 #include "waves/regular_wave.hpp"
 
@@ -59,6 +61,10 @@ struct SweepSpec {
   /// Sea states the coefficients were fitted to (the coefficients file's [envelope]); when set,
   /// the CSV's `in_calibration_range` column is 1 or 0 per case, otherwise empty.
   std::optional<CalibrationEnvelope> envelope;
+  /// The coefficient covariance for the +-1 sigma band of V_C (`sweep --band`): when set, every
+  /// ok row gets velocity_std_mps (2 n + 1 extra fixed-window forecasts per case, ~17 for the
+  /// shipped fit); otherwise that column is empty.
+  std::optional<CoefficientCovariance> band;
 };
 
 struct SweepCase {
@@ -75,6 +81,7 @@ struct CaseOutcome {
   CaseStatus status = CaseStatus::Ok;
   std::string message;   ///< one line; empty when ok
   ForecastResult result; ///< meaningful only when ok
+  double velocity_std = std::nan("");  ///< +-1 sigma of V_C, m/s (SweepSpec::band; NaN: none)
 };
 
 // ---- value lists -----------------------------------------------------------------------------

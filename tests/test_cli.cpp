@@ -153,6 +153,7 @@ TEST(Cli, OtherCommandsNameTheOptionAndTheAllowedRangeBeforeAnyWork) {
       {"sweep --wave-height 0.2 --wavelength abc --out " + quote(csv), "(allowed: [0.5, 1000] m)"},
       {"sweep --vary foil1.chord=nan --wave-height 0.2 --wavelength 8 --out " + quote(csv), "(allowed: [0.05, 2] m)"},
       {"sweep --sea-states " + quote(seas) + " --out " + quote(csv), "--sea-states line 2: wave_height_m = 5: must be"},
+      {"sweep --wave-height 0.2 --wavelength 8 --heading head,head --out " + quote(csv), "--heading head,head: head is listed twice"},
   };
   for (const Case& c : cases) {
     const Result r = wavecat(c.args);

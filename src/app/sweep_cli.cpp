@@ -76,9 +76,14 @@ std::vector<Heading> parse_headings(const std::string& text) {
     std::string h = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
     while (!h.empty() && h.front() == ' ') h.erase(h.begin());
     while (!h.empty() && h.back() == ' ') h.pop_back();
-    if (h == "head") out.push_back(Heading::Head);
-    else if (h == "following") out.push_back(Heading::Following);
+    Heading hd;
+    if (h == "head") hd = Heading::Head;
+    else if (h == "following") hd = Heading::Following;
     else throw std::invalid_argument("--heading " + text + ": must be head, following or head,following");
+    // Listed twice would run every case twice (as for a value list, sweep.hpp).
+    if (std::find(out.begin(), out.end(), hd) != out.end())
+      throw std::invalid_argument("--heading " + text + ": " + h + " is listed twice");
+    out.push_back(hd);
     if (e == std::string::npos) break;
     b = e + 1;
   }

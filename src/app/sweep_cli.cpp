@@ -104,6 +104,7 @@ std::string command_summary(const SweepOptions& o, const SweepSpec& spec, std::s
   s += "--wave-theory " + o.theory + " --depth " + format_g(o.depth) + " --dt " + format_g(o.dt) + " --duration " +
        format_g(o.duration) + " --vessel " + vessel_path + " --coefficients " + coef_path;
   for (const auto& a : o.sets) s += " --set " + a;
+  if (o.band) s += " --band";
   s += " (" + std::to_string(ncases) + " cases: " + std::to_string(design_count(spec)) + " designs x " +
        std::to_string(sea_state_count(spec)) + " sea states)";
   // The varied parameters' columns carry their `wavecat params` names (the design issue asks for
@@ -254,8 +255,8 @@ int cmd_sweep(const SweepOptions& o) {
       const auto& cl = existing.comment_line;
       if (cl.size() < tag.size() || cl.compare(cl.size() - tag.size(), tag.size(), tag) != 0)
         throw std::runtime_error("--resume: " + o.out + ": written by a sweep with other settings (its fingerprint differs: "
-                                 "--duration, --dt, --depth, --wave-theory, --set, vessel or coefficient values, the "
-                                 "coefficients' calibration envelope or the value lists); remove the file or drop --resume");
+                                 "--duration, --dt, --depth, --wave-theory, --set, --band, vessel or coefficient values, "
+                                 "the coefficients' calibration envelope or the value lists); remove the file or drop --resume");
       done = completed_cases(spec, cases, existing, o.out);
     }
   }

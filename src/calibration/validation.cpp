@@ -148,7 +148,9 @@ std::vector<FitConsistencyRow> fit_consistency(const Vessel& v, const Coefficien
     r.metastable = !(std::abs(r.forecast - r.window) <= kMetastableTolerance * std::abs(r.window));
     r.step_sensitive = !(std::abs(r.forecast_half - r.forecast) <= kStepSensitiveTolerance * std::abs(r.forecast_half));
     r.long_run = v_long[i];
-    r.long_run_differs = !(std::abs(r.long_run - r.forecast) <= kMetastableTolerance * std::abs(r.forecast));
+    // A long run that failed (NaN) flags nothing: the table says "failed", as validate's does.
+    r.long_run_differs = std::isfinite(r.long_run) && std::isfinite(r.forecast) &&
+                         std::abs(r.long_run - r.forecast) > kMetastableTolerance * std::abs(r.forecast);
   }
   return rows;
 }
@@ -187,8 +189,10 @@ std::string fit_consistency_markdown(const std::vector<FitConsistencyRow>& rows,
     std::string flag = r.metastable ? "metastable" : "";
     if (r.step_sensitive) flag += flag.empty() ? "step-sensitive" : ", step-sensitive";
     if (r.long_run_differs) flag += flag.empty() ? "long run differs" : ", long run differs";
-    std::snprintf(b, sizeof b, "| %.2f | %g | %.4f | %.4f | %.4f | %.4f | %s |\n", r.wave_height, r.wavelength,
-                  r.window, r.forecast, r.forecast_half, r.long_run, flag.c_str());
+    char lr[32] = "failed";
+    if (std::isfinite(r.long_run)) std::snprintf(lr, sizeof lr, "%.4f", r.long_run);
+    std::snprintf(b, sizeof b, "| %.2f | %g | %.4f | %.4f | %.4f | %s | %s |\n", r.wave_height, r.wavelength,
+                  r.window, r.forecast, r.forecast_half, lr, flag.c_str());
     s += b;
   }
   return s;
@@ -657,7 +661,7 @@ std::string format_validation(const ValidationReport& r) {
       std::string lr = std::isfinite(f.long_run) ? "" : "   failed";
       if (std::isfinite(f.long_run)) {
         char c[64];
-        std::snprintf(c, sizeof c, "%17.4f %+6.1f%%", f.long_run, 100 * f.long_run_difference);
+        std::snprintf(c, sizeof c, "%18.4f %+6.1f%%", f.long_run, 100 * f.long_run_difference);
         lr = c;
       }
       if (std::isfinite(f.forecast))

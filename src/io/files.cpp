@@ -316,13 +316,24 @@ void require_writable_directory(const std::string& path, const std::string& show
     throw std::runtime_error(shown + ": cannot write file (directory " + dir.string() + ": " + std::strerror(errno) + ")");
   // access() says yes to root everywhere, also in /proc or /sys, where no file can be created:
   // `calibrate --out /proc/x.toml` fitted for 20 s and failed at the end. So a file is created
-  // there (and removed at once), as the temporary will be.
+  // there, as the temporary will be: an unnamed one (O_TMPFILE, gone when closed, so nothing is
+  // left even where files cannot be removed, e.g. an append-only directory), or, on a file
+  // system without O_TMPFILE (/proc and /sys say so too), a named one removed at once.
+  const auto refuse = [&](int err) {
+    throw std::runtime_error(shown + ": cannot write file (cannot create a file in " + dir.string() + ": " +
+                             std::strerror(err) + ")");
+  };
+  int fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    return;
+  }
+  if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL) refuse(errno);
   std::string probe = (dir / ".wavecat-probe-XXXXXX").string();
-  const int fd = ::mkstemp(probe.data());
-  if (fd < 0)
-    throw std::runtime_error(shown + ": cannot write file (directory " + dir.string() + ": " + std::strerror(errno) + ")");
+  fd = ::mkstemp(probe.data());
+  if (fd < 0) refuse(errno);
   ::close(fd);
-  ::unlink(probe.c_str());
+  ::unlink(probe.c_str());  // (cannot fail where files can be created, short of an append-only directory)
 }
 
 }  // namespace

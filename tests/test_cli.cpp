@@ -142,7 +142,7 @@ TEST(Cli, OtherCommandsNameTheOptionAndTheAllowedRangeBeforeAnyWork) {
   };
   const std::vector<Case> cases = {
       {"calibrate --quiet --out /dev/null", "--out /dev/null: not a regular file, so the report has no default place"},
-      {"calibrate --quiet --out /proc/wavecat_x.toml", "--out /proc/wavecat_x.toml: cannot write file (directory /proc"},
+      {"calibrate --quiet --out /proc/wavecat_x.toml", "--out /proc/wavecat_x.toml: cannot write file (cannot create a file in /proc"},
       {"optimise --vary foil1.x=0.2:1 --wave-height 0.2 --wavelength 8 --out-vessel /proc/wavecat_x.toml",
        "--out-vessel /proc/wavecat_x.toml: cannot write file"},
       {"calibrate --quiet --start /nonexistent.toml --out " + quote(dir + "/c.toml"), "--start /nonexistent.toml: file not found"},

@@ -93,7 +93,7 @@ TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
 }
 
 // Consistency of the force bookkeeping: at 0.25 m / 8 m the towed balance point lies just above
-// the self-propelled speed (session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
+// the self-propelled speed (session 20: 0.704 against 0.680 m/s, 3.4 %; session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
 // 0.705 m/s, 4.4 %; the free boat's surge
 // oscillation changes its mean forces at one mean speed, README "balance"; until session 15 the
 // two agreed within 1 %). A sign or bookkeeping error in T_S or R_hull (towed, free, or only one
@@ -147,8 +147,8 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(j["points"][0]["status"], "ok");
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
-  // The forecast (0.675 m/s) is 3.4 % below the towed equilibrium (0.699), outside the 3 % match
-  // (session 18; 0.705 against 0.737 m/s in session 17). The margin is 0.4 points: a model change
+  // The forecast (0.680 m/s) is 3.3 % below the towed equilibrium (0.704), outside the 3 % match
+  // (session 20; 0.675 against 0.699 m/s in session 18, 0.705 against 0.737 m/s in session 17). The margin is 0.3 points: a model change
   // that moves either speed by ~0.4 % flips this flag, which then says the two now match (re-check
   // the numbers; the bookkeeping test above is the one that guards the forces).
   EXPECT_FALSE(j["forecast_at_stable_equilibrium"].get<bool>());
@@ -158,7 +158,7 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
   // Comment, header, 4 rows, then one '# equilibrium' line per equilibrium.
   ASSERT_EQ(ls.size(), 6u + j["equilibria"].size());
-  // The equilibrium lies among the towed speeds (0.699 m/s with the session-18 fit).
+  // The equilibrium lies among the towed speeds (0.704 m/s with the session-20 fit, 0.699 with session 18's).
   ASSERT_EQ(ls[6].rfind("# equilibrium 0.", 0), 0u) << ls[6];
   const double v_eq = std::stod(ls[6].substr(std::string("# equilibrium ").size()));
   EXPECT_GT(v_eq, 0.65);

@@ -555,15 +555,17 @@ TEST(LongSwell, TheHullRidesASixMetreSwellWithoutBeingCalledDiverged) {
 namespace wavecat {
 namespace {
 
-// Reference: session 20, the shipped coefficients at 0.20 m / 6 m (calibration/README.md,
-// "Session 20"): from rest the boat holds a 0.53-0.545 m/s plateau from ~120 s to ~400 s (the
-// steady checks pass from ~160 s), then moves to 0.600 m/s, where it stays to 1200 s. A run to
-// the end (simulate) must report that end state and say it has been steady only since the
-// move, not average from the first passing check (0.582 m/s "steady after 164 s" up to session 19).
+// Reference: session 20, the session-18/19 shipped coefficients (variant O's fitted file, the
+// same values) at 0.20 m / 6 m (calibration/README.md, "Session 20"): from rest the boat holds a
+// 0.53-0.545 m/s plateau from ~120 s to ~400 s (the steady checks pass from ~160 s), then moves
+// to 0.600 m/s, where it stays to 1200 s. A run to the end (simulate) must report that end state
+// and say it has been steady only since the move, not average from the first passing check
+// (0.582 m/s "steady after 164 s" up to session 19).
 TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
   CaseSpec cs;
   load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
-  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  load_parameter_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants/fitted/O_forward_speed.toml", true,
+                      cs.vessel, cs.coef);
   cs.wave.height = 0.20;
   cs.wave.wavelength = 6.0;
   const Model m = build_model(cs.vessel, cs.coef, cs.wave, cs.build);

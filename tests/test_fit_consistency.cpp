@@ -15,8 +15,8 @@ namespace {
 // 89.0 (its fitted coefficients below, from its REPORT), fitted 0.25 m / 8 m with a 300 s window
 // of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
 // metastable (that set was fitted with the 3/4-chord force direction, set below: the built-in
-// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6764 m/s,
-// forecast 0.6747, calibration/REPORT.md, session 18; 0.7056 in session 17) is steady well inside both runs and must not be flagged, at
+// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6821 m/s,
+// forecast 0.6805, calibration/REPORT.md, session 20; 0.6747 in sessions 18-19, 0.7056 in 17) is steady well inside both runs and must not be flagged, at
 // dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   Vessel v;
@@ -44,33 +44,35 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
 
   Coefficients shipped = c;
   load_parameter_file(default_coefficients_path(), true, v, shipped);
-  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.6764}, e, 2);
+  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.6821}, e, 2);
   ASSERT_EQ(good.size(), 1u);
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
-  EXPECT_NEAR(good[0].forecast, 0.6747, 0.005);
+  EXPECT_NEAR(good[0].forecast, 0.6805, 0.005);
   EXPECT_FALSE(good[0].long_run_differs) << good[0].long_run;
-  EXPECT_NEAR(good[0].long_run, 0.6764, 0.005);  // steady: the 1200 s run ends where the 300 s one does
+  EXPECT_NEAR(good[0].long_run, 0.6821, 0.005);  // steady: the 1200 s run ends where the 300 s one does
   const std::string md = fit_consistency_markdown(good, e.dt);
   EXPECT_NE(md.find("**0 metastable, 0 step-sensitive, 0 long run differs of 1 cells.**"), std::string::npos) << md;
   EXPECT_NE(fit_consistency_markdown(bad, e.dt).find("| metastable"), std::string::npos);
 }
 
-// Reference: session 20 (calibration/README.md, "Session 20"). The shipped set at 0.20 m / 6 m
-// holds 0.53-0.545 m/s from ~120 s to ~400 s: the forecast (steady after 159 s, 0.5304 m/s) and
-// the fit's 300 s window (0.5391) both report that plateau, so neither the metastable nor the
-// step flag can see it. From ~400 s the boat moves to 0.600 m/s and stays there to 1200 s (the
-// second stable speed `balance` finds in this cell): only the long run shows it.
+// Reference: session 20 (calibration/README.md, "Session 20"). The session-18/19 shipped set
+// (variant O's fitted file, the same values) at 0.20 m / 6 m holds 0.53-0.545 m/s from ~120 s to
+// ~400 s: the forecast (steady after 159 s, 0.5304 m/s) and the fit's 300 s window (0.5391) both
+// report that plateau, so neither the metastable nor the step flag can see it. From ~400 s the
+// boat moves to 0.600 m/s and stays there to 1200 s (the second stable speed `balance` finds in
+// this cell): only the long run shows it. The session-20 set (dynamic stall) sails 0.508 m/s
+// there from ~140 s on, and no cell of it is flagged (test_validation.cpp).
 TEST(FitConsistency, TheLongRunFlagsAPlateauThatForecastAndWindowShare) {
   Vessel v;
   Coefficients c;
   load_parameter_file(default_vessel_path(), false, v, c);
-  load_parameter_file(default_coefficients_path(), true, v, c);
+  load_parameter_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants/fitted/O_forward_speed.toml", true, v, c);
   EvalOptions e;
   e.dt = 0.025;
   const auto rows = fit_consistency(v, c, {{0.20, 6.0}}, {0.5391}, e, 2);
   ASSERT_EQ(rows.size(), 1u);
-  std::cout << "[measured] shipped set at 0.20 m / 6 m: window 0.5391, forecast " << rows[0].forecast
+  std::cout << "[measured] session-19 set at 0.20 m / 6 m: window 0.5391, forecast " << rows[0].forecast
             << ", 1200 s run " << rows[0].long_run << " m/s\n";
   EXPECT_FALSE(rows[0].metastable) << rows[0].forecast;
   EXPECT_NEAR(rows[0].forecast, 0.5304, 0.005);

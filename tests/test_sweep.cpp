@@ -429,8 +429,9 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       // Session 20 added the velocity_std_mps and calibration_range_note columns (the rest of
       // forecast --json's keys) and the --band flag to what is fingerprinted: a new header, so a
       // new value (76cdfc85a98be8d3 before); files of older builds have the old columns and are
-      // refused as "other columns" whatever their fingerprint.
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "0aaa14496171581b");
+      // refused as "other columns" whatever their fingerprint. The shipped coefficients changed
+      // in session 20 as well (dynamic stall): 0aaa14496171581b with the session-19 file.
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "2dd5028a90e197e6");
       // The hull's forward-speed terms off (a later switch, left out of the fingerprint at 0; the
       // built-in default is 1 since session 18): the same spec with variant N's coefficients
       // (hull_forward_speed_terms = 0) kept the fingerprint the session-17 build gave it

@@ -90,7 +90,7 @@ TEST(Validate, HoldoutTankStartsTankBlindAndSaysWhichStartsItUsed) {
   const double held = h["mean_abs_rel_error"].get<double>();
   const double in = j["datasets"]["tank_velocity"]["mean_abs_rel_error"].get<double>();
   EXPECT_NE(held, in);
-  EXPECT_NEAR(held, 0.0421, 0.005);  // 4.2 %, measured in session 19 (calibration/README.md)
+  EXPECT_NEAR(held, 0.0412, 0.005);  // 4.1 % in session 20 (dynamic stall; 4.2 % in session 19), calibration/README.md
   bool listed = false;
   for (const auto& c : j["checks"]) listed = listed || c["name"].get<std::string>().find("tank held out") != std::string::npos;
   EXPECT_TRUE(listed);
@@ -129,7 +129,8 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   EXPECT_NEAR(j["closed_balance_force_floor"]["sum_of_mean_abs_rel_errors"].get<double>(), 0.4215, 0.0005);
   // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 18 with
   // the hull's forward-speed terms of strip theory in the fit, fit and runs at the 0.025 s step:
-  // CFD V_C 8.8 %, tank V_C 4.1 %, T_S 55.4 %, R_hull 33.7 %; session 16 after the foils' force
+  // CFD V_C 8.9 %, tank V_C 3.6 %, T_S 54.8 %, R_hull 34.2 % since session 20 (dynamic stall);
+  // sessions 18-19 8.8 / 4.1 / 55.4 / 33.7 %; session 16 after the foils' force
   // direction was corrected and the vortex lift went into the fit, and session 17:
   // 10.3 / 3.0 / 45.9 / 33.7 %; session 15:
   // 11.1 / 11.9 / 50.9 / 30.0 %; session 14: 10.5 / 11.2 / 50.3 / 30.2 %; sessions 10-13:
@@ -137,7 +138,7 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
-      {"cfd_velocity", 0.0876}, {"tank_velocity", 0.0413}, {"cfd_thrust", 0.5539}, {"cfd_resistance", 0.3370}};
+      {"cfd_velocity", 0.0889}, {"tank_velocity", 0.0358}, {"cfd_thrust", 0.5484}, {"cfd_resistance", 0.3415}};
   for (const auto& f : fit)
     EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.
@@ -166,9 +167,10 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // all 16 within 1.6 %.)
   //
   // Next to them, a 1200 s run from rest (validation.hpp kLongRunDuration): its flag follows the
-  // same 2.5 % rule. Session 20: in the shipped set exactly one cell, 0.20 m / 6 m, is a plateau
-  // that forecast and window both report (0.530 / 0.539 m/s) and the boat leaves after ~400 s
-  // for 0.600 m/s (+13 %); the other 15 long runs are within 0.5 % of their forecasts.
+  // same 2.5 % rule. Session 20: with the session-18/19 set one cell, 0.20 m / 6 m, was a plateau
+  // that forecast and window both reported (0.530 / 0.539 m/s) and the boat left after ~400 s
+  // for 0.600 m/s (+13 %; test_fit_consistency.cpp keeps that case); with the shipped set (dynamic
+  // stall) every long run is within 0.5 % of its forecast.
   // Every value names its unit (session-20 review: the JSON had none).
   EXPECT_EQ(j["datasets"]["cfd_velocity"]["unit"], "m/s");
   EXPECT_EQ(j["datasets"]["cfd_thrust"]["unit"], "N");
@@ -189,14 +191,9 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
     EXPECT_NEAR(dl, f["long_run_mps"].get<double>() / f["forecast_mps"].get<double>() - 1.0, 1e-12);
     EXPECT_EQ(f["long_run_differs"].get<bool>(), std::abs(dl) > 0.025) << f.dump();
     leaves += f["long_run_differs"].get<bool>();
-    if (std::abs(f["wave_height_m"].get<double>() - 0.20) < 1e-9 && std::abs(f["wavelength_m"].get<double>() - 6) < 1e-9) {
-      EXPECT_TRUE(f["long_run_differs"].get<bool>()) << f.dump();
-      EXPECT_NEAR(f["long_run_mps"].get<double>(), 0.600, 0.01) << f.dump();
-    } else {
-      EXPECT_LT(std::abs(dl), 0.01) << f.dump();
-    }
+    EXPECT_LT(std::abs(dl), 0.01) << f.dump();
   }
-  EXPECT_EQ(leaves, 1);
+  EXPECT_EQ(leaves, 0);
   // T_S and R_hull over the CFD's own window (wave periods 5-12 from rest), from the same runs:
   // one row per Table 9 cell, the boat still speeding up there (thrust above resistance, speed
   // below its steady value), and the missing cell 0.15 m / 12 m without a reference.
@@ -344,7 +341,8 @@ TEST(Forecast, VelocityStdFromTheCoefficientCovariance) {
 TEST(Validate, VariantsAreComparedSideBySide) {
   const Result r = wavecat("validate --variants");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
-  for (const char* name : {"shipped (LEV lift, mid-chord force, STF hull)", "unsteady lift (Wagner/Jones)",
+  for (const char* name : {"shipped (dyn. stall, LEV, mid-chord, STF hull)", "unsteady lift (Wagner/Jones)",
+                           "no dynamic stall (quasi-steady, <= s19)",
                            "no empirical added resistance", "no Gerritsma-Beukelman added resistance",
                            "no Michell wave making", "spanwise stall spread 5 deg (low-AR stall)",
                            "no vortex lift (quasi-steady stall)", "lift/drag on the 3/4-chord flow (<= s15)"})
@@ -355,36 +353,37 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     if (p == std::string::npos) return -1.0;
     return std::stod(r.out.substr(p + name.size()));
   };
-  // The shipped row is the main report's figure (calibration/REPORT.md: 8.8 %, session 18).
-  EXPECT_NEAR(cfd_err("shipped (LEV lift, mid-chord force, STF hull)"), 8.8, 1.0);
+  // The shipped row is the main report's figure (calibration/REPORT.md: 8.9 %, session 20).
+  EXPECT_NEAR(cfd_err("shipped (dyn. stall, LEV, mid-chord, STF hull)"), 8.9, 1.0);
   // Switching off the fitted empirical added resistance must make the speeds much worse: the fit
-  // put it there for a reason (69.6 % in session 18; a variant switch that silently did nothing
-  // would leave the shipped 8.8 %). The Gerritsma-Beukelman term is small in this fit (its
-  // factor 0.14, against 3.2 in session 17): without it 10.0 % (session 18), pinned tightly
-  // enough that a switch doing nothing (8.8 %) fails.
+  // put it there for a reason (73.0 % in session 20, 69.6 % in session 18; a variant switch that
+  // silently did nothing would leave the shipped 8.9 %). The Gerritsma-Beukelman term is nearly
+  // off in this fit (its factor 0.03; 0.14 in sessions 18-19, 3.2 in session 17): without it
+  // 8.8 % (session 20; 10.0 % in session 18), so this row cannot tell a dead switch any more.
   EXPECT_GT(cfd_err("no empirical added resistance"), 25.0);
-  EXPECT_NEAR(cfd_err("no Gerritsma-Beukelman added resistance"), 10.0, 0.5);
+  EXPECT_NEAR(cfd_err("no Gerritsma-Beukelman added resistance"), 8.8, 0.5);
   // The Michell wave making is ~0.1 N of ~30 N at these speeds: a small change either way.
-  EXPECT_NEAR(cfd_err("no Michell wave making"), 9.1, 1.0);  // session 18
-  // The pieces of the shipped model structure switched back, measured in session 18: without the
-  // vortex lift (session 16) the stalled start-up is back (14.3 %), the 3/4-chord force direction
-  // of sessions 1-15 adds its spurious chordwise thrust to this fit (53.8 %; README, "The foils'
-  // lift direction"), and without the hull's forward-speed terms of strip theory (shipped since
-  // session 18, Salvesen-Tuck-Faltinsen with B55's U^2 B33 / omega^2) the boat of this fit is
-  // 20-30 % slower (26.0 %). The unsteady and stall variants, not refitted (Wagner/Jones 71.2 %,
-  // dynamic stall on top of the vortex lift 8.8 %, the stall spread 29.9 %): pinned to +-3
-  // points, so a change in the Wagner/Jones states, the separation lag or the stall spread is
-  // seen here.
-  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 14.3, 3.0);
-  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 53.8, 3.0);
-  EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 26.0, 3.0);
-  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 71.2, 3.0);
-  EXPECT_NEAR(cfd_err("dynamic stall (separation lag)"), 8.8, 3.0);
-  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 29.9, 3.0);
-  // The tandem wake at the shipped coefficients (fitted without it): 29.7 % in session 18 (36.7 %
-  // in session 17, 39.6 % in session 16; its runs are chaotic with the mid-chord direction,
-  // README "Variants", so it moves more than the others).
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 29.7, 3.0);
+  EXPECT_NEAR(cfd_err("no Michell wave making"), 9.0, 1.0);  // session 20 (9.1 in session 18)
+  // The pieces of the shipped model structure switched back, measured in session 20: without
+  // dynamic stall (shipped since session 20) 8.7 % (tank 3.9 %, pinned below), without the vortex
+  // lift (session 16) 8.9 % (with the lagged separation of dynamic stall feeding it, the vortex
+  // lift adds almost nothing at this fit; 14.3 % without it in session 18, before dynamic
+  // stall), the 3/4-chord force direction of sessions 1-15 adds its spurious chordwise thrust to
+  // this fit (54.4 %; README, "The foils' lift direction"), and without the hull's forward-speed
+  // terms of strip theory (shipped since session 18, Salvesen-Tuck-Faltinsen with B55's
+  // U^2 B33 / omega^2) the boat of this fit is 20-30 % slower (24.5 %). The unsteady and stall
+  // variants, not refitted (Wagner/Jones 70.3 %, the stall spread 30.0 %): pinned to +-3 points,
+  // so a change in the Wagner/Jones states, the separation lag or the stall spread is seen here.
+  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 8.9, 1.0);
+  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 54.4, 3.0);
+  EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 24.5, 3.0);
+  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 70.3, 3.0);
+  EXPECT_NEAR(cfd_err("no dynamic stall (quasi-steady, <= s19)"), 8.7, 3.0);
+  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.0, 3.0);
+  // The tandem wake at the shipped coefficients (fitted without it): 32.6 % in session 20 (29.7 %
+  // in session 18, 36.7 % in session 17, 39.6 % in session 16; its runs are chaotic with the
+  // mid-chord direction, README "Variants", so it moves more than the others).
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 32.6, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
   // per file), I025-L refitted in session 15 with the 3/4-chord force direction (their files set
   // coef.foil_force_midchord = 0): the stall spread refitted to 600 s runs is the one with better
@@ -435,14 +434,16 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // tandem wake's chaotic runs fit far worse (28.3 %, tank 30.3 %; +-3 points, as chaotic runs
   // move more with any change).
   EXPECT_NEAR(after("Q_dynamic_stall", 0), 8.9, 1.5) << r.out;
-  EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 0.2) << r.out;  // the shipped 4.1 % would fail
-  // Rows whose CFD figure lies within the wide tolerances above of the shipped 8.8 % (a switch
+  EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 0.2) << r.out;  // O's 4.1 % would fail
+  // (Q is the shipped structure since session 20, whose refit from Q's values converged at 102.32
+  // against Q's 102.35: the same figures.)
+  // Rows whose CFD figure lies within the wide tolerances above of the shipped 8.9 % (a switch
   // that silently did nothing would pass them), pinned where they differ from the shipped row
-  // (fixed coefficients: deterministic to the printed 0.1 point): dynamic stall on top at the
-  // shipped coefficients has the tank at 3.8 % (shipped 4.1), no Michell wave making the CFD
-  // speeds at 9.1 % (8.8).
-  EXPECT_NEAR(after("dynamic stall (separation lag)", 1), 3.8, 0.15) << r.out;
-  EXPECT_NEAR(after("no Michell wave making", 0), 9.1, 0.15) << r.out;
+  // (fixed coefficients: deterministic to the printed 0.1 point): without dynamic stall at the
+  // shipped coefficients the tank is at 3.9 % (shipped 3.6), no Michell wave making the CFD
+  // speeds at 9.0 % (8.9).
+  EXPECT_NEAR(after("no dynamic stall (quasi-steady, <= s19)", 1), 3.9, 0.15) << r.out;
+  EXPECT_NEAR(after("no Michell wave making", 0), 9.0, 0.05) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 0), 10.5, 1.5) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 1), 5.3, 1.5) << r.out;
   EXPECT_NEAR(after("S_tandem_wake", 0), 28.3, 3.0) << r.out;

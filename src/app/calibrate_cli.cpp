@@ -66,9 +66,9 @@ struct Variant {
 };
 const std::vector<Variant>& model_variants() {
   static const std::vector<Variant> v = {
-      {"shipped (LEV lift, mid-chord force, STF hull)", [](Coefficients&) {}},
+      {"shipped (dyn. stall, LEV, mid-chord, STF hull)", [](Coefficients&) {}},
       {"unsteady lift (Wagner/Jones)", [](Coefficients& c) { c.foil_unsteady = 1.0; }},
-      {"dynamic stall (separation lag)", [](Coefficients& c) { c.foil_dynamic_stall = 1.0; }},
+      {"no dynamic stall (quasi-steady, <= s19)", [](Coefficients& c) { c.foil_dynamic_stall = 0.0; }},
       {"no vortex lift (quasi-steady stall)", [](Coefficients& c) { c.foil_vortex_lift = 0.0; }},
       {"spanwise stall spread 5 deg (low-AR stall)", [](Coefficients& c) { c.foil_stall_spread = 5.0 * M_PI / 180.0; }},
       {"tandem wake (bow wake at the stern foils)", [](Coefficients& c) { c.foil_tandem_wake = 1.0; }},

@@ -582,6 +582,18 @@ TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
   EXPECT_LT(s.time_to_steady, 700.0);
   // The forecast (stops at its first steady window) reports the plateau.
   EXPECT_NEAR(forecast(cs).summary.velocity_mean, 0.5304, 0.005);
+  // The shipped set (dynamic stall) sails 0.508 m/s there from ~140 s to the end; the wander of
+  // its block means (a check now and then just over the 0.2 % tolerance) does not end the
+  // steady stretch (it said "steady after 1195 s" when any failing check did).
+  CaseSpec shipped = cs;
+  load_parameter_file(default_coefficients_path(), true, shipped.vessel, shipped.coef);
+  const Model ms = build_model(shipped.vessel, shipped.coef, shipped.wave, shipped.build);
+  const Summary q = run(ms, rest_state(ms), o);
+  std::cout << "[measured] shipped set, 1200 s run: V " << q.velocity_mean << " m/s, steady since "
+            << q.time_to_steady << " s\n";
+  EXPECT_TRUE(q.steady);
+  EXPECT_NEAR(q.velocity_mean, 0.5085, 0.005);
+  EXPECT_LT(q.time_to_steady, 300.0);
 }
 
 }  // namespace

@@ -45,6 +45,9 @@ void require_duration_holds_a_period(const RegularWave& wave, double duration, d
 namespace {
 
 constexpr int kSteadyBlockPeriods = 4;
+/// A run to the end (stop_when_steady false) stays steady through failing checks whose block
+/// changes are within this many tolerances (1 % at the default 0.2 %).
+constexpr double kStretchBreak = 5.0;
 /// Longest substep while a foil is in (or within kStopMargin of) its stop, s: the shorter of
 /// 0.025 s and kStopOmegaStep / (the stop's natural frequency), at most kMaxStopSubsteps per
 /// step. Without it, steep short waves (H/lambda = 0.08 at lambda = 5 m) threw the default foil
@@ -370,9 +373,14 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
           sum.steady = true;
           sum.time_to_steady = periods[n - 1].t1;
         }
-      } else if (!pass) {
+      } else if (!pass && (std::abs(d1) > kStretchBreak * tol || std::abs(d2) > kStretchBreak * tol)) {
+        // A drift, not the wander of a steady boat: a 4-period block mean of a steady cell
+        // wanders by up to ~0.3 %, just over the tolerance, now and then (a 1200 s run at
+        // 0.20 m / 6 m, steady at 0.5085 m/s from ~140 s, was "steady after 1195 s" when any
+        // failing check ended the stretch); a boat leaving a plateau changes its block means by
+        // 2-3 % per block.
         stretch_index = -1;
-      } else if (stretch_index < 0) {
+      } else if (pass && stretch_index < 0) {
         stretch_index = n - 3 * B;
         stretch_time = periods[n - 1].t1;
       }

@@ -57,7 +57,8 @@ struct RunOptions {
   /// forecast: stop once the averaging window after steady is done (the means are over that
   /// window). false: run for the whole duration; the means are over the last average_periods
   /// whole periods (at least 12) and `steady` says whether the steady checks have held without a
-  /// break up to the end (time_to_steady: since when).
+  /// break up to the end (time_to_steady: since when; a break is a check whose block change
+  /// exceeds 5 tolerances, so the wander of a steady boat does not end it).
   bool stop_when_steady = true;
   /// Whole encounter periods averaged, starting with the three 4-period blocks that showed the
   /// speed steady (so at least 12). The response has period-2 and -4 subharmonics and a slow

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -132,14 +134,17 @@ int run_calibrate(const CalibrateOptions& o) {
   fo.threads = threads_or_default(o.threads);
   const bool quiet = o.quiet;
   // The Ctrl-C notice counts the global search's evaluations first, then the iterations.
+  // (The evaluations the search really ran: CRS2 may stop before its budget.)
   const std::size_t searched = static_cast<std::size_t>(std::max(o.global_search, 0));
-  fo.progress = [quiet, searched](const FitProgress& p) {
+  auto evaluated = std::make_shared<std::atomic<std::size_t>>(0);
+  fo.progress = [quiet, evaluated](const FitProgress& p) {
     if (!quiet) print_progress(p);
-    InterruptNotice::progress(searched + static_cast<std::size_t>(p.iteration));
+    InterruptNotice::progress(evaluated->load() + static_cast<std::size_t>(p.iteration));
   };
   fo.global_search_evaluations = o.global_search;
   fo.global_search_seed = o.seed;
-  fo.search_progress = [quiet, n = o.global_search](int k, double best, double elapsed) {
+  fo.search_progress = [quiet, n = o.global_search, evaluated](int k, double best, double elapsed) {
+    evaluated->store(static_cast<std::size_t>(k));
     InterruptNotice::progress(static_cast<std::size_t>(k));
     if (!quiet && (k % 50 == 0 || k == n)) {
       std::fprintf(stderr, "calibrate: global search %5d/%d evaluations  best cost %.6g  elapsed %.1f s\n", k, n, best, elapsed);

@@ -297,7 +297,13 @@ int cmd_optimise(const OptimiseOptions& o) {
                                              : std::string(eval_status_name(r.baseline.status))) +
         "\nvaried: " + values_text(spec, r.best_x) + "\nstarting from " + vessel_path + " (coefficients " +
         coef_path + (o.sets.empty() ? "" : ", with --set") + ")\nreproduce: " + reproduce;
-    write_vessel_file(o.out_vessel, r.best_vessel, header);
+    try {
+      write_vessel_file(o.out_vessel, r.best_vessel, header);
+    } catch (const std::exception& e) {
+      // (the path was checked before the run; this is a failure while writing, e.g. a full disk)
+      const std::string m = e.what();
+      throw std::runtime_error(m.rfind("--out-vessel", 0) == 0 ? m : "--out-vessel " + m);
+    }
     // The file must give the optimised vessel back bit for bit (forecast --vessel reproduces it).
     Vessel back;
     Coefficients cb;

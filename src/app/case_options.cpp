@@ -36,9 +36,8 @@ RangeCheck check_calibration_range(const CaseSpec& cs, const std::string& coeffi
   RangeCheck rc;
   const auto env = coefficients_envelope(coefficients_file);
   if (!env) return rc;
-  const std::string why = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
-  rc.inside = why.empty();
-  rc.note = why.empty() ? "fitted on " + describe_envelope(*env) : why;
+  rc.inside = outside_envelope(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading).empty();
+  rc.note = calibration_range_note(*env, cs.wave.height, cs.wave.wavelength, cs.wave.heading);
   return rc;
 }
 

@@ -15,6 +15,7 @@
 #include "calibration/envelope.hpp"
 #include "calibration/reference_data.hpp"
 #include "calibration/validation.hpp"
+#include "design/sweep.hpp"
 #include "app/case_options.hpp"
 #include "app/commands.hpp"
 #include "io/files.hpp"
@@ -550,11 +551,8 @@ int run_cli(int argc, char** argv) {
     return 3;
   } catch (const std::exception& e) {
     // The wave model names its own field (wave.height); at the command line it is --wave-height
-    // (every command; forecast and simulate build the wave early, make_case).
-    std::string msg = e.what();
-    const std::string field = "wave.height = ";
-    if (msg.rfind(field, 0) == 0) msg = "--wave-height = " + msg.substr(field.size());
-    std::cerr << "wavecat: error: " << printable(msg) << "\n";
+    // (every command; forecast and simulate build the wave early, make_case; design/sweep.hpp).
+    std::cerr << "wavecat: error: " << printable(name_wave_input(e.what(), SeaState{})) << "\n";
     return 1;
   }
 }

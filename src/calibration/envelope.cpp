@@ -113,4 +113,10 @@ std::string describe_envelope(const CalibrationEnvelope& e) {
   return s + " seas";
 }
 
+std::string calibration_range_note(const CalibrationEnvelope& e, double wave_height, double wavelength,
+                                   Heading heading) {
+  const std::string why = outside_envelope(e, wave_height, wavelength, heading);
+  return why.empty() ? "fitted on " + describe_envelope(e) : why;
+}
+
 }  // namespace wavecat

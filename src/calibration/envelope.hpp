@@ -41,4 +41,9 @@ std::string outside_envelope(const CalibrationEnvelope& e, double wave_height, d
 /// "H 0.15-0.3 m, lambda 6-12 m, head seas".
 std::string describe_envelope(const CalibrationEnvelope& e);
 
+/// `calibration_range_note` of forecast --json and of a sweep row: "fitted on " +
+/// describe_envelope inside the envelope, else outside_envelope's reason.
+std::string calibration_range_note(const CalibrationEnvelope& e, double wave_height, double wavelength,
+                                   Heading heading);
+
 }  // namespace wavecat

@@ -568,9 +568,8 @@ std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome
   // A property of the sea state, so known for failed cases too.
   std::string note;
   if (spec.envelope) {
-    const std::string why = outside_envelope(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading);
-    row += why.empty() ? "1" : "0";
-    note = why.empty() ? "fitted on " + describe_envelope(*spec.envelope) : why;
+    row += outside_envelope(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading).empty() ? "1" : "0";
+    note = calibration_range_note(*spec.envelope, c.sea.wave_height, c.sea.wavelength, c.sea.heading);
   }
   row += ',';
   row += csv_quote(note);

@@ -199,9 +199,9 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   if (opt.observer) opt.observer(s, out);
 
   int steady_index = -1;  // index of the first period of the averaging window
-  // Runs to the end (stop_when_steady false): the latest unbroken stretch of passing steady
-  // checks (index of its first block, and when it was first seen); a failing check ends it.
-  int stretch_index = -1, checked_n = -1;
+  // Runs to the end (stop_when_steady false): when the latest stretch of passing steady checks
+  // was first seen (< 0: none now); a check that sees a drift ends it.
+  int checked_n = -1;
   double stretch_time = -1.0;
   // The averaging window covers at least the three detection blocks.
   const int window_periods = std::max(opt.average_periods, 3 * kSteadyBlockPeriods);
@@ -379,9 +379,8 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
         // 0.20 m / 6 m, steady at 0.5085 m/s from ~140 s, was "steady after 1195 s" when any
         // failing check ended the stretch); a boat leaving a plateau changes its block means by
         // 2-3 % per block.
-        stretch_index = -1;
-      } else if (pass && stretch_index < 0) {
-        stretch_index = n - 3 * B;
+        stretch_time = -1.0;
+      } else if (pass && stretch_time < 0.0) {
         stretch_time = periods[n - 1].t1;
       }
     }
@@ -433,22 +432,20 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     }
   }
   if (!opt.stop_when_steady) {
-    // A run to the end reports its end: the last window_periods whole periods after the ramp,
-    // and steady when the checks have passed without a break since stretch_time. (Up to session
-    // 19 it averaged from the first passing check to the end and called the run steady from
-    // then on: a 1200 s run at 0.20 m / 6 m, on a 0.53 m/s plateau from 159 s and at 0.600 m/s
-    // from ~500 s, reported 0.582 m/s "steady after 164 s".)
-    sum.steady = stretch_index >= 0;
+    // A run to the end reports its end: steady_index stays unset, so the means below are over
+    // its last window_periods whole periods after the ramp, and it is steady when no check has
+    // seen a drift since stretch_time. (Up to session 19 it averaged from the first passing check
+    // to the end and called the run steady from then on: a 1200 s run at 0.20 m / 6 m, on a
+    // 0.53 m/s plateau from 159 s and at 0.600 m/s from ~500 s, reported 0.582 m/s "steady after
+    // 164 s".)
+    sum.steady = stretch_time >= 0.0;
     sum.time_to_steady = sum.steady ? stretch_time : -1.0;
-    last = n;
-    int after_ramp = 0;
-    while (after_ramp < n && periods[after_ramp].t0 < ramp_end) ++after_ramp;
-    first = std::max(after_ramp, n - window_periods);
-  } else if (steady_index >= 0 && n > steady_index) {
+  }
+  if (steady_index >= 0 && n > steady_index) {
     first = steady_index;
     last = std::min(n, steady_index + window_periods);
   } else {
-    // Not steady (or steady detected too late for a window): average the last periods, none of
+    // Not steady, a run to the end, or steady detected too late for a window: average the last periods, none of
     // them inside the wave ramp (a 3 s run used to report the mean of a ramp period; a run too
     // short for one whole period after the ramp is refused below).
     last = n;

@@ -594,6 +594,51 @@ TEST(SweepCli, SeaStatesWithANulByteAreRefusedInOneWholeLine) {
   EXPECT_FALSE(fs::exists(d / "s.csv"));
 }
 
+// --summary writes the weighted-mean table printed at the end to a file, whole; it needs
+// --sea-states, may not be --out, and a bad path is refused before any case runs.
+TEST(SweepCli, SummaryFileHoldsTheWeightedMeans) {
+  const fs::path d = scratch();
+  {
+    std::ofstream f(d / "seas.csv");
+    f << "wave_height_m,wavelength_m,heading,weight\n0.2,8,head,1\n0.3,8,head,3\n";
+  }
+  const std::string cmd = "sweep --vary foil1.stiffness=150,300 --sea-states seas.csv --duration 20 --out s.csv";
+  const CliRun r = run_wavecat(cmd + " --summary w.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto sum = lines_of(slurp(d / "w.csv"));
+  ASSERT_EQ(sum.size(), 4u);
+  EXPECT_EQ(sum[0].rfind("# wavecat sweep summary: weighted mean speed per design over 2 sea states", 0), 0u) << sum[0];
+  EXPECT_EQ(sum[1], "design,foil1.stiffness,weighted_mean_speed_mps,failed_sea_states");
+  // The same lines as on stdout, and each mean is 1/4 and 3/4 of the design's two rows.
+  for (std::size_t i = 0; i < sum.size(); ++i) EXPECT_NE(r.out.find(sum[i] + "\n"), std::string::npos) << sum[i];
+  const auto ls = lines_of(slurp(d / "s.csv"));
+  ASSERT_EQ(ls.size(), 6u);
+  const auto cols = split_csv_line(ls[1]);
+  std::size_t vc = 0;
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    if (cols[k] == "velocity_mean_mps") vc = k;
+  for (int dsg = 0; dsg < 2; ++dsg) {
+    const double v0 = std::strtod(split_csv_line(ls[2 + 2 * dsg])[vc].c_str(), nullptr);
+    const double v1 = std::strtod(split_csv_line(ls[3 + 2 * dsg])[vc].c_str(), nullptr);
+    const auto f = split_csv_line(sum[2 + dsg]);
+    ASSERT_EQ(f.size(), 4u);
+    EXPECT_NEAR(std::strtod(f[2].c_str(), nullptr), 0.25 * v0 + 0.75 * v1, 1e-12);
+  }
+  // Run again: the file it wrote is replaced (a wavecat output), not refused.
+  EXPECT_EQ(run_wavecat(cmd + " --summary w.csv", d).rc, 0);
+  for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"sweep --wave-height 0.2 --wavelength 8 --duration 20 --out n.csv --summary nw.csv", "--summary: needs --sea-states"},
+           {"sweep --sea-states seas.csv --duration 20 --out n.csv --summary n.csv", "--summary n.csv: the same file as --out"},
+           {"sweep --sea-states seas.csv --duration 20 --out n.csv --summary /proc/nw.csv", "--summary /proc/nw.csv: cannot write"}}) {
+    const CliRun bad = run_wavecat(args, d);
+    EXPECT_EQ(bad.rc, 1) << args;
+    EXPECT_TRUE(one_line(bad.err)) << bad.err;
+    EXPECT_NE(bad.err.find(expect), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(d / "n.csv")) << args;
+    EXPECT_FALSE(fs::exists(d / "nw.csv")) << args;
+  }
+}
+
 TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   const fs::path d = scratch();
   {

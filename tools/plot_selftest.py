@@ -314,6 +314,10 @@ def main():
         expect_error(write(os.path.join(d, "validate.csv"), "# wavecat validate\nx,y\n1,2\n"),
                      "validate CSV")
         expect_error(os.path.join(d, "does_not_exist.csv"), "missing file")
+        expect_error(write(os.path.join(d, "summary.csv"),
+                           "# wavecat sweep summary: weighted mean speed per design over 2 sea states\n"
+                           "design,foil1.x,weighted_mean_speed_mps,failed_sea_states\n0,0.4,0.68,0\n"),
+                     "sweep --summary table")
 
     if failures:
         print("plot_selftest: %d check(s) failed" % len(failures))

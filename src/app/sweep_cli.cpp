@@ -45,6 +45,7 @@ struct SweepOptions {
   bool resume = false;
   bool band = false;
   std::string out;
+  std::string summary;  // --summary: the weighted-mean table also as a CSV file (--sea-states)
   std::string theory = "airy";
   // Defaults of the core structs, which `forecast` uses too (checked by tests/test_sweep.cpp).
   double depth = WaveSpec{}.depth;
@@ -185,6 +186,13 @@ int cmd_sweep(const SweepOptions& o) {
   validate_sweep_spec(spec);
   if (o.threads < 0 || o.threads > 4096) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   if (o.out.empty()) throw std::invalid_argument("--out: a CSV file name is required");
+  if (!o.summary.empty()) {
+    if (o.sea_states.empty())
+      throw std::invalid_argument("--summary: needs --sea-states (the file holds the weighted mean speed per design over them)");
+    std::error_code ec;
+    if (o.summary == o.out || std::filesystem::equivalent(o.summary, o.out, ec))
+      throw std::invalid_argument("--summary " + o.summary + ": the same file as --out; give it another name");
+  }
   std::string vessel_path, coef_path;
   spec.base = make_base_case(o, vessel_path, coef_path);
   spec.envelope = coefficients_envelope(o.coefficients_file);  // app/calibrate_cli.cpp
@@ -226,6 +234,8 @@ int cmd_sweep(const SweepOptions& o) {
   // directory, a directory this user cannot write in: refused before the lock creates anything.
   // (--resume vets the file itself just below, a torn first line "# wavec" included.)
   const OutputTarget out_target = resolve_output(o.out, "--out", !o.resume);
+  // Vetted before the sweep runs, so a bad --summary path does not surface after the work.
+  if (!o.summary.empty()) resolve_output(o.summary, "--summary");
   if (o.resume && out_target.in_place)
     throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
   if (o.resume) {
@@ -354,11 +364,13 @@ int cmd_sweep(const SweepOptions& o) {
     const std::size_t ns = spec.sea_states.size();
     double wsum = 0;
     for (const auto& s : spec.sea_states) wsum += s.weight;
-    std::printf("# weighted mean speed per design over %zu sea state%s (weights normalised to sum 1; "
-                "empty when a sea state of the design failed)\n", ns, ns == 1 ? "" : "s");
+    // The table goes to stdout and, with --summary, to that file too (written whole, atomically).
+    std::string table = "# wavecat sweep summary: weighted mean speed per design over " + std::to_string(ns) + " sea state" +
+                        (ns == 1 ? "" : "s") +
+                        " (weights normalised to sum 1; empty when a sea state of the design failed)\n";
     std::string head = "design";
     for (const auto& p : spec.parameters) head += "," + p.name;
-    std::printf("%s,weighted_mean_speed_mps,failed_sea_states\n", head.c_str());
+    table += head + ",weighted_mean_speed_mps,failed_sea_states\n";
     for (std::size_t d = 0; d * ns < cases.size(); ++d) {
       double acc = 0;
       std::size_t failed = 0;
@@ -370,7 +382,13 @@ int cmd_sweep(const SweepOptions& o) {
       std::string line = std::to_string(d);
       for (const double v : cases[d * ns].parameter_values) line += "," + format_value(v);
       line += "," + (failed ? std::string() : format_value(acc)) + "," + std::to_string(failed);
-      std::printf("%s\n", line.c_str());
+      table += line + "\n";
+    }
+    std::fputs(table.c_str(), stdout);
+    std::fflush(stdout);
+    if (!o.summary.empty()) {
+      write_file_atomically(o.summary, table, "--summary");
+      std::printf("wavecat sweep: weighted mean speeds written to %s\n", o.summary.c_str());
     }
   }
   std::fflush(stdout);
@@ -407,6 +425,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run) {
   c->add_option("--sea-states", o->sea_states, "CSV wave_height_m,wavelength_m,heading,weight (# comments); replaces the three options above");
   c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
   c->add_flag("--band", o->band, "also compute velocity_std_mps, the +-1 sigma band of V_C from the coefficient covariance (as forecast does; ~17 extra forecasts per case)");
+  c->add_option("--summary", o->summary, "with --sea-states: also write the weighted mean speed per design (the table printed at the end) to this CSV file");
   c->add_flag("--resume", o->resume, "keep the complete rows of an existing --out file with the same header and run the rest");
   c->add_option("--out", o->out, "output CSV file (overwritten unless --resume)")->required();
   add_run_setting_options(c, o->theory, o->depth, o->dt, o->duration, "longest simulated time per case, s");

@@ -109,7 +109,7 @@ TEST(Towing, FreeBoatInStillWaterSlowsDownAndNeverSpeedsUp) {
     mass += cs.vessel.foil[i].mass;
     const double vn = u0 * std::sin(phi0);  // the foil's velocity normal to its chord
     energy0 += 0.5 * m.foils[i].m33 * vn * vn +
-               0.5 * cs.coef.hinge_stiffness * cs.vessel.foil[i].stiffness * phi0 * phi0;
+               0.5 * wavecat::hinge_stiffness_multiplier(cs.coef, i) * cs.vessel.foil[i].stiffness * phi0 * phi0;
   }
   energy0 += 0.5 * mass * u0 * u0;
   EXPECT_LT(0.5 * mass * u_max * u_max, energy0) << "u_max = " << u_max;

@@ -196,7 +196,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     fb.polar.drag_factor = c.foil_drag;
     fb.polar.stall_spread = c.foil_stall_spread;
     fb.polar.table = foil_coefficient_table(fb.polar);
-    fb.stiffness = c.hinge_stiffness * fp.stiffness;
+    fb.stiffness = hinge_stiffness_multiplier(c, i) * fp.stiffness;
     fb.neutral = fp.neutral_angle;
     fb.damping = fp.damping;
     fb.stop_angle = fp.stop_angle;

@@ -49,7 +49,7 @@ std::vector<ParamInfo> build_table() {
     add(p + "mass", "kg", 0.5, 500.0, which + ": mass of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].mass; });
     add(p + "displaced_volume", "m^3", 0.0, 1.0, which + ": water volume displaced by the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].displaced_volume; });
     add(p + "inertia", "kg m^2", 0.001, 100.0, which + ": pitch inertia of the pair about its own CG", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].inertia; });
-    add(p + "stiffness", "N m/rad", 0.0, 5000.0, which + ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness)", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
+    add(p + "stiffness", "N m/rad", 0.0, 5000.0, which + (i == 0 ? ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness)" : ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness_stern, or coef.hinge_stiffness when that is 0)"), [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
     add(p + "neutral_angle", "deg", -30.0, 30.0, which + ": spring neutral angle relative to the hull (+ = nose down)", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].neutral_angle; }, kDeg);
     add(p + "damping", "N m s/rad", 0.0, 1000.0, which + ": hinge viscous damping of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].damping; });
     add(p + "stop_angle", "deg", 5.0, 80.0, which + ": |hinge angle| at which the stops engage", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stop_angle; }, kDeg);
@@ -82,7 +82,9 @@ std::vector<ParamInfo> build_table() {
   coef("foil_added_mass", 0.1, 1.5, "3-D factor on 2-D flat-plate foil added mass", [](Coefficients& c) -> double& { return c.foil_added_mass; });
   coef("foil_span_efficiency", 0.3, 1.0, "span efficiency e for induced angle and induced drag", [](Coefficients& c) -> double& { return c.foil_span_efficiency; });
   add("coef.foil_stall_spread", "deg", 0.0, 15.0, "spanwise spread of foil stall: std. dev. of the local angle of attack along the span (0 = off)", [](Vessel&, Coefficients& c) -> double& { return c.foil_stall_spread; }, kDeg, ParamKind::Coefficient);
-  coef("hinge_stiffness", 0.05, 20.0, "multiplier on both foil pairs' hinge spring stiffness (the paper gives no spring)", [](Coefficients& c) -> double& { return c.hinge_stiffness; });
+  coef("hinge_stiffness", 0.05, 20.0, "multiplier on the foil pairs' hinge spring stiffness (the stern pair's too unless coef.hinge_stiffness_stern is set; the paper gives no spring)", [](Coefficients& c) -> double& { return c.hinge_stiffness; });
+  coef("hinge_stiffness_stern", 0.0, 20.0, "multiplier on the stern pair's (foil2) hinge spring stiffness in place of coef.hinge_stiffness (0 = the same as the bow pair's, the model up to session 20)", [](Coefficients& c) -> double& { return c.hinge_stiffness_stern; });
+  t.back().later_switch = true;  // 0 = the model before it: older files and sweeps mean the same
   coef("foil_force_midchord", 0.0, 1.0, "direction of the foils' lift and drag: the 3/4-chord flow (0, sessions 1-15) or the mid-chord flow (1, energy-consistent: the default since session 17, and the shipped calibration's)", [](Coefficients& c) -> double& { return c.foil_force_midchord; });
   // Not a later switch since session 17: its default (1) is not the model of the files that
   // omit it (sessions 1-15 wrote none and meant 0), so a file without it is warned about.

@@ -98,6 +98,13 @@ struct Coefficients {
   /// no spring; the vessel file's 100 N m/rad is an estimate, so calibration may scale it (1 = as
   /// in the vessel file).
   double hinge_stiffness = 1.0;
+  /// Multiplier on the stern pair's (foil2) hinge spring in place of hinge_stiffness, -; 0 (the
+  /// default) = the stern pair takes hinge_stiffness too (the model up to session 20). The paper
+  /// gives neither spring, and nothing makes the two pairs share one: the bow foils meet the
+  /// waves' and the bow's larger relative motion. Fitted since session 21 (calibration/README.md,
+  /// "Session 21"). (0 rather than 1 as "off", so files and sweeps written before it mean the
+  /// same; a spring-less stern pair is foil2.stiffness = 0.)
+  double hinge_stiffness_stern = 0.0;
   /// Direction of the foils' circulatory force (hydro/foil.hpp circulatory_force): lift
   /// perpendicular to, drag along, the flow relative to the 3/4-chord point (0: the model of
   /// sessions 1-15, and the built-in default up to session 16) or to the mid-chord (1: the
@@ -124,5 +131,10 @@ struct Coefficients {
   /// to every strip (B35 = +U A33, A35 = -U B33 / omega_e^2), -
   double hull_forward_speed_terms = 1.0;
 };
+
+/// The multiplier the model applies to foil pair `i`'s (0 bow, 1 stern) hinge spring stiffness.
+inline double hinge_stiffness_multiplier(const Coefficients& c, int i) {
+  return i == 1 && c.hinge_stiffness_stern > 0.0 ? c.hinge_stiffness_stern : c.hinge_stiffness;
+}
 
 }  // namespace wavecat

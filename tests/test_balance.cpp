@@ -147,11 +147,10 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(j["points"][0]["status"], "ok");
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
-  // The forecast (0.680 m/s) is 3.3 % below the towed equilibrium (0.704), outside the 3 % match
-  // (session 20; 0.675 against 0.699 m/s in session 18, 0.705 against 0.737 m/s in session 17). The margin is 0.3 points: a model change
-  // that moves either speed by ~0.4 % flips this flag, which then says the two now match (re-check
-  // the numbers; the bookkeeping test above is the one that guards the forces).
-  EXPECT_FALSE(j["forecast_at_stable_equilibrium"].get<bool>());
+  // The forecast (0.6875 m/s) is 0.9 % below the towed equilibrium (0.6938), inside the 3 % match
+  // (session 21, with the stern pair's own spring; 0.680 against 0.704 m/s, 3.3 % and outside, in
+  // session 20; 0.675 against 0.699 m/s in session 18, 0.705 against 0.737 m/s in session 17).
+  EXPECT_TRUE(j["forecast_at_stable_equilibrium"].get<bool>());
   EXPECT_TRUE(j["equilibria"][0]["released_velocity_mps"].is_number());
   ASSERT_EQ(j["stable_free_speeds_mps"].size(), 1u);  // one stable free speed at 0.25 m / 8 m
   EXPECT_EQ(j["in_calibration_range"], true);

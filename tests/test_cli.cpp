@@ -409,12 +409,12 @@ TEST(Cli, NoBandGivesTheSameSpeedWithoutTheSigmaBand) {
   const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_TRUE(ja["velocity_std_mps"].is_null());
   EXPECT_EQ(ja["velocity_mean_mps"].get<double>(), jb["velocity_mean_mps"].get<double>());
-  // The shipped coefficients carry a covariance, so the default forecast has its band: 0.0287 m/s
-  // at this cell (calibration/REPORT.md sigmas propagated; measured in session 20 with the
-  // dynamic-stall refit, 0.0347 in sessions 18-19, 0.0356 in session 17, 0.0611 in session 15),
-  // within 20 %.
+  // The shipped coefficients carry a covariance, so the default forecast has its band: 0.0148 m/s
+  // at this cell (calibration/REPORT.md sigmas propagated; measured in session 21 with the
+  // separate stern spring, 0.0287 in session 20, 0.0347 in sessions 18-19, 0.0356 in session 17,
+  // 0.0611 in session 15), within 20 %.
   ASSERT_TRUE(jb["velocity_std_mps"].is_number()) << b.out;
-  EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0287, 0.2 * 0.0287);
+  EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0148, 0.2 * 0.0148);
 }
 
 // `calibrate --out` into a directory that does not exist fails at once, naming the directory,

@@ -489,7 +489,7 @@ TEST(ForecastStops, SteepShortWavesWithFoilsOnTheirStopsRunAtTheDefaultStep) {
             << c.velocity_mean << " m/s (0.05 s, " << c.stop_substepped_steps
             << " sub-stepped steps), " << fine.velocity_mean << " m/s (0.0125 s)\n";
   EXPECT_GT(std::max(std::abs(def.foil_angle_max[0]), std::abs(def.foil_angle_min[0])), 35.0 * M_PI / 180.0);
-  EXPECT_GT(fine.velocity_mean, 0.3);
+  EXPECT_GT(fine.velocity_mean, 0.2);  // under way (session 21: 0.2836 / 0.2836 / 0.2833 m/s)
   EXPECT_LT(std::abs(def.velocity_mean / fine.velocity_mean - 1.0), 0.03);
   EXPECT_LT(std::abs(c.velocity_mean / fine.velocity_mean - 1.0), 0.03);
 }
@@ -582,7 +582,8 @@ TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
   EXPECT_LT(s.time_to_steady, 700.0);
   // The forecast (stops at its first steady window) reports the plateau.
   EXPECT_NEAR(forecast(cs).summary.velocity_mean, 0.5304, 0.005);
-  // The shipped set (dynamic stall) sails 0.508 m/s there from ~140 s to the end; the wander of
+  // The shipped set (dynamic stall; session 21's, with the stern pair's own spring) sails
+  // 0.5256 m/s there from ~120 s to the end (session 20's: 0.508 m/s from ~140 s); the wander of
   // its block means (a check now and then just over the 0.2 % tolerance) does not end the
   // steady stretch (it said "steady after 1195 s" when any failing check did).
   CaseSpec shipped = cs;
@@ -592,7 +593,7 @@ TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
   std::cout << "[measured] shipped set, 1200 s run: V " << q.velocity_mean << " m/s, steady since "
             << q.time_to_steady << " s\n";
   EXPECT_TRUE(q.steady);
-  EXPECT_NEAR(q.velocity_mean, 0.5085, 0.005);
+  EXPECT_NEAR(q.velocity_mean, 0.5256, 0.005);
   EXPECT_LT(q.time_to_steady, 300.0);
 }
 

@@ -180,7 +180,7 @@ TEST(EnvelopeCli, SweepMarksEachRowByItsSeaState) {
 }
 
 // Reference: in deep water a wave of length lambda travels at c = sqrt(g lambda / 2 pi), 2.499 m/s
-// at 4 m. A following 0.40 m wave of 4 m catches the bundled boat within ~40 s (0.35 m up to session 19; with session 20's dynamic stall the boat sails 1.41 m/s there) and carries it at c
+// at 4 m. A following 0.45 m wave of 4 m catches the bundled boat within ~25 s (0.35 m up to session 19, 0.40 m in session 20; with session 21's stern spring the boat sails 1.46 m/s at 0.40 m) and carries it at c
 // (the encounter phase stops advancing; session 18's fit, with the hull's forward-speed terms,
 // still sails at 0.98 m/s in 0.2 m following waves of 4 m, which caught the boat up to session 17). Before, the forecast failed with "duration = 16.006 s:
 // too short", a duration nobody asked for.
@@ -188,7 +188,7 @@ TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
   CaseSpec cs;
   load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
   load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = 0.40;
+  cs.wave.height = 0.45;
   cs.wave.wavelength = 4;
   cs.wave.heading = Heading::Following;
   try {
@@ -217,7 +217,7 @@ TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
 
 TEST(WaveLocked, SimulateKeepsTheTimeHistoryThatShowsTheCapture) {
   const fs::path d = scratch();
-  const CliRun r = run_wavecat("simulate --wave-height 0.4 --wavelength 4 --heading following --out h.csv", d);
+  const CliRun r = run_wavecat("simulate --wave-height 0.45 --wavelength 4 --heading following --out h.csv", d);
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("(surf-riding)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(time history written to h.csv)"), std::string::npos) << r.err;
@@ -246,7 +246,7 @@ TEST(EnvelopeCli, OptimiseSaysWhetherItsSeaStatesWereFitted) {
 
 TEST(EnvelopeCli, SweepRowOfACapturedBoatIsInvalidWithTheReasonAndColumnsStayAligned) {
   const fs::path d = scratch();
-  const CliRun r = run_wavecat("sweep --wave-height 0.4 --wavelength 4,8 --heading following --threads 1 --out s.csv", d);
+  const CliRun r = run_wavecat("sweep --wave-height 0.45 --wavelength 4,8 --heading following --threads 1 --out s.csv", d);
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto ls = wavecat_test::lines_of(slurp(d / "s.csv"));
   ASSERT_EQ(ls.size(), 4u);

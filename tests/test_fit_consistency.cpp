@@ -44,13 +44,14 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
 
   Coefficients shipped = c;
   load_parameter_file(default_coefficients_path(), true, v, shipped);
-  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.6821}, e, 2);
+  // Its own 300 s window at this cell (calibration/REPORT.md, session 21): 0.6882 m/s.
+  const auto good = fit_consistency(v, shipped, {{0.25, 8.0}}, {0.6882}, e, 2);
   ASSERT_EQ(good.size(), 1u);
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
-  EXPECT_NEAR(good[0].forecast, 0.6805, 0.005);
+  EXPECT_NEAR(good[0].forecast, 0.6875, 0.005);
   EXPECT_FALSE(good[0].long_run_differs) << good[0].long_run;
-  EXPECT_NEAR(good[0].long_run, 0.6821, 0.005);  // steady: the 1200 s run ends where the 300 s one does
+  EXPECT_NEAR(good[0].long_run, 0.6882, 0.005);  // steady: the 1200 s run ends where the 300 s one does
   const std::string md = fit_consistency_markdown(good, e.dt);
   EXPECT_NE(md.find("**0 metastable, 0 step-sensitive, 0 long run differs of 1 cells.**"), std::string::npos) << md;
   EXPECT_NE(fit_consistency_markdown(bad, e.dt).find("| metastable"), std::string::npos);

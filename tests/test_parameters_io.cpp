@@ -385,7 +385,7 @@ TEST(ParameterFiles, EmptyFileIsRefusedAndPartialFileListsWhatItLeavesUnset) {
   EXPECT_DOUBLE_EQ(c.form_factor, 0.3);
   std::size_t n_coef = 0;
   for (const auto& p : parameter_table()) n_coef += p.kind == ParamKind::Coefficient;
-  EXPECT_EQ(unset.size(), n_coef - 4);  // neither form_factor (set) nor foil_vortex_lift, foil_tandem_wake, foil_force_attached_only (newer switches, default 0 = the model before them)
+  EXPECT_EQ(unset.size(), n_coef - 5);  // neither form_factor (set) nor foil_vortex_lift, foil_tandem_wake, foil_force_attached_only, hinge_stiffness_stern (newer switches, default 0 = the model before them)
   // foil_force_midchord's default is 1 since session 17 and hull_forward_speed_terms' since
   // session 18, while the files that omit them (written before) meant 0: such a file must be told
   // that it keeps the new defaults, and how to run it as fitted.
@@ -394,7 +394,7 @@ TEST(ParameterFiles, EmptyFileIsRefusedAndPartialFileListsWhatItLeavesUnset) {
   EXPECT_NE(partial_file_warning(part, true, unset).find("add foil_force_midchord = 0 under [coef]"), std::string::npos);
   EXPECT_NE(partial_file_warning(part, true, unset).find("add hull_forward_speed_terms = 0 under [coef]"), std::string::npos);
   EXPECT_EQ(std::count(unset.begin(), unset.end(), "coef.form_factor"), 0);
-  EXPECT_NE(partial_file_warning(part, true, unset).find("does not set " + std::to_string(n_coef - 4) + " coefficients"),
+  EXPECT_NE(partial_file_warning(part, true, unset).find("does not set " + std::to_string(n_coef - 5) + " coefficients"),
             std::string::npos);
   std::filesystem::remove_all(dir);
 }

@@ -9,7 +9,8 @@
 // its refit, and in session 16 after the foils' force direction was corrected and the
 // vortex-lift start-up model went into the fit, in session 17 after the Michell table's
 // finer speed grid and the refit, and in session 18 when the hull's forward-speed terms of strip
-// theory went into the shipped model and its fit, and in session 20 when dynamic stall did;
+// theory went into the shipped model and its fit, in session 20 when dynamic stall did, and in
+// session 21 when the stern pair got its own hinge spring;
 // calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
@@ -25,10 +26,10 @@ using wavecat_test::shipped_case;
 // (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
 TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
-      {0.25, 8.0, 0.6804174975, 31.8275},
-      {0.20, 6.0, 0.5077307918, 24.0754},
-      {0.30, 12.0, 0.5050954038, 17.8979},
-      {0.15, 10.0, 0.2382115099, 4.50062},
+      {0.25, 8.0, 0.6874962959, 37.6601},
+      {0.20, 6.0, 0.5245197518, 32.9735},
+      {0.30, 12.0, 0.5140258151, 19.2249},
+      {0.15, 10.0, 0.1983136177, 4.15071},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

@@ -206,6 +206,8 @@ TEST(TandemWake, TheLeadingPairShedsTheWakeWhicheverItsNumber) {
   // of the two runs does not settle), so the reordered sums' round-off would grow to 1e-5-1e-3 m/s
   // and hide the label bookkeeping this checks; with the old direction it stays at 2e-16.
   cs.coef.foil_force_midchord = 0.0;
+  // Identical pairs: the shipped stern pair's own spring multiplier (session 21) would make them two.
+  cs.coef.hinge_stiffness_stern = 0.0;
   const Summary a = forecast(cs).summary;
   std::swap(cs.vessel.foil[0].x, cs.vessel.foil[1].x);
   const Summary b = forecast(cs).summary;

@@ -90,7 +90,7 @@ TEST(Validate, HoldoutTankStartsTankBlindAndSaysWhichStartsItUsed) {
   const double held = h["mean_abs_rel_error"].get<double>();
   const double in = j["datasets"]["tank_velocity"]["mean_abs_rel_error"].get<double>();
   EXPECT_NE(held, in);
-  EXPECT_NEAR(held, 0.0412, 0.005);  // 4.1 % in session 20 (dynamic stall; 4.2 % in session 19), calibration/README.md
+  EXPECT_NEAR(held, 0.032, 0.005);  // 3.2 % in session 21 (stern spring; 4.1 % in session 20, 4.2 % in session 19), calibration/README.md
   bool listed = false;
   for (const auto& c : j["checks"]) listed = listed || c["name"].get<std::string>().find("tank held out") != std::string::npos;
   EXPECT_TRUE(listed);
@@ -129,7 +129,8 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   EXPECT_NEAR(j["closed_balance_force_floor"]["sum_of_mean_abs_rel_errors"].get<double>(), 0.4215, 0.0005);
   // The shipped fit's agreement, as calibration/REPORT.md states it (measured in session 18 with
   // the hull's forward-speed terms of strip theory in the fit, fit and runs at the 0.025 s step:
-  // CFD V_C 8.9 %, tank V_C 3.6 %, T_S 54.8 %, R_hull 34.2 % since session 20 (dynamic stall);
+  // CFD V_C 4.5 %, tank V_C 2.7 %, T_S 47.5 %, R_hull 32.1 % since session 21 (the stern pair's
+  // own hinge spring); session 20 (dynamic stall) 8.9 / 3.6 / 54.8 / 34.2 %;
   // sessions 18-19 8.8 / 4.1 / 55.4 / 33.7 %; session 16 after the foils' force
   // direction was corrected and the vortex lift went into the fit, and session 17:
   // 10.3 / 3.0 / 45.9 / 33.7 %; session 15:
@@ -138,7 +139,7 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // pinned to +-1 point, so a change that makes the shipped model worse (or better, which then belongs in the report) is seen here;
   // the branch noise of refits is +-1.5 points, of a fixed coefficient set far less.
   const struct { const char* name; double err; } fit[] = {
-      {"cfd_velocity", 0.0889}, {"tank_velocity", 0.0358}, {"cfd_thrust", 0.5484}, {"cfd_resistance", 0.3415}};
+      {"cfd_velocity", 0.0453}, {"tank_velocity", 0.0269}, {"cfd_thrust", 0.4754}, {"cfd_resistance", 0.3210}};
   for (const auto& f : fit)
     EXPECT_NEAR(j["datasets"][f.name]["mean_abs_rel_error"].get<double>(), f.err, 0.01) << f.name;
   // Table 6 quantities for the tank points: E = D - S, U_V^2 = U_D^2 + U_SN^2, U_D = 2.5 % D.
@@ -341,7 +342,8 @@ TEST(Forecast, VelocityStdFromTheCoefficientCovariance) {
 TEST(Validate, VariantsAreComparedSideBySide) {
   const Result r = wavecat("validate --variants");
   ASSERT_TRUE(r.status == 0 || r.status == 1) << r.err;
-  for (const char* name : {"shipped (dyn. stall, LEV, mid-chord, STF hull)", "unsteady lift (Wagner/Jones)",
+  for (const char* name : {"shipped (stern spring, dyn. stall, LEV, STF)", "stern pair with the bow's spring (<= s20)",
+                           "unsteady lift (Wagner/Jones)",
                            "no dynamic stall (quasi-steady, <= s19)",
                            "no empirical added resistance", "no Gerritsma-Beukelman added resistance",
                            "no Michell wave making", "spanwise stall spread 5 deg (low-AR stall)",
@@ -353,37 +355,45 @@ TEST(Validate, VariantsAreComparedSideBySide) {
     if (p == std::string::npos) return -1.0;
     return std::stod(r.out.substr(p + name.size()));
   };
-  // The shipped row is the main report's figure (calibration/REPORT.md: 8.9 %, session 20).
-  EXPECT_NEAR(cfd_err("shipped (dyn. stall, LEV, mid-chord, STF hull)"), 8.9, 1.0);
+  // The shipped row is the main report's figure (calibration/REPORT.md: 4.5 %, session 21; 8.9 %
+  // in session 20).
+  EXPECT_NEAR(cfd_err("shipped (stern spring, dyn. stall, LEV, STF)"), 4.5, 1.0);
+  // The stern pair back on the bow pair's spring multiplier (the model up to session 20) at these
+  // coefficients: the stern pair's spring goes from 17 to 106 N m/rad and the speeds fall apart
+  // (24.1 %, one trend fails; session 21). Refitted, that structure is Q_dynamic_stall below (8.9 %).
+  EXPECT_NEAR(cfd_err("stern pair with the bow's spring (<= s20)"), 24.1, 3.0);
   // Switching off the fitted empirical added resistance must make the speeds much worse: the fit
-  // put it there for a reason (73.0 % in session 20, 69.6 % in session 18; a variant switch that
-  // silently did nothing would leave the shipped 8.9 %). The Gerritsma-Beukelman term is nearly
-  // off in this fit (its factor 0.03; 0.14 in sessions 18-19, 3.2 in session 17): without it
-  // 8.8 % (session 20; 10.0 % in session 18), so this row cannot tell a dead switch any more.
+  // put it there for a reason (89.1 % in session 21, 73.0 % in session 20, 69.6 % in session 18;
+  // a variant switch that silently did nothing would leave the shipped 4.5 %). The
+  // Gerritsma-Beukelman term is nearly off in this fit (its factor 0.034; 0.03 in session 20,
+  // 0.14 in sessions 18-19, 3.2 in session 17): without it 4.8 % (session 21; 8.8 % in session
+  // 20, 10.0 % in session 18), so this row cannot tell a dead switch any more.
   EXPECT_GT(cfd_err("no empirical added resistance"), 25.0);
-  EXPECT_NEAR(cfd_err("no Gerritsma-Beukelman added resistance"), 8.8, 0.5);
+  EXPECT_NEAR(cfd_err("no Gerritsma-Beukelman added resistance"), 4.8, 0.5);
   // The Michell wave making is ~0.1 N of ~30 N at these speeds: a small change either way.
-  EXPECT_NEAR(cfd_err("no Michell wave making"), 9.0, 1.0);  // session 20 (9.1 in session 18)
-  // The pieces of the shipped model structure switched back, measured in session 20: without
-  // dynamic stall (shipped since session 20) 8.7 % (tank 3.9 %, pinned below), without the vortex
-  // lift (session 16) 8.9 % (with the lagged separation of dynamic stall feeding it, the vortex
+  EXPECT_NEAR(cfd_err("no Michell wave making"), 4.6, 1.0);  // session 21 (9.0 in session 20)
+  // The pieces of the shipped model structure switched back, measured in session 21: without
+  // dynamic stall (shipped since session 20) 4.6 % (tank 2.9 %, pinned below), without the vortex
+  // lift (session 16) 4.5 % (with the lagged separation of dynamic stall feeding it, the vortex
   // lift adds almost nothing at this fit; 14.3 % without it in session 18, before dynamic
   // stall), the 3/4-chord force direction of sessions 1-15 adds its spurious chordwise thrust to
-  // this fit (54.4 %; README, "The foils' lift direction"), and without the hull's forward-speed
-  // terms of strip theory (shipped since session 18, Salvesen-Tuck-Faltinsen with B55's
-  // U^2 B33 / omega^2) the boat of this fit is 20-30 % slower (24.5 %). The unsteady and stall
-  // variants, not refitted (Wagner/Jones 70.3 %, the stall spread 30.0 %): pinned to +-3 points,
-  // so a change in the Wagner/Jones states, the separation lag or the stall spread is seen here.
-  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 8.9, 1.0);
-  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 54.4, 3.0);
-  EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 24.5, 3.0);
-  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 70.3, 3.0);
-  EXPECT_NEAR(cfd_err("no dynamic stall (quasi-steady, <= s19)"), 8.7, 3.0);
-  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.0, 3.0);
-  // The tandem wake at the shipped coefficients (fitted without it): 32.6 % in session 20 (29.7 %
-  // in session 18, 36.7 % in session 17, 39.6 % in session 16; its runs are chaotic with the
-  // mid-chord direction, README "Variants", so it moves more than the others).
-  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 32.6, 3.0);
+  // this fit (47.9 %; 54.4 % in session 20; README, "The foils' lift direction"), and without the
+  // hull's forward-speed terms of strip theory (shipped since session 18, Salvesen-Tuck-Faltinsen
+  // with B55's U^2 B33 / omega^2) the boat of this fit is 20-30 % slower (23.5 %). The unsteady
+  // and stall variants, not refitted (Wagner/Jones 86.1 %, 70.3 % in session 20; the stall spread
+  // 30.1 %): pinned to +-3 points, so a change in the Wagner/Jones states, the separation lag or
+  // the stall spread is seen here.
+  EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 4.5, 1.0);
+  EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 47.9, 3.0);
+  EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 23.5, 3.0);
+  EXPECT_NEAR(cfd_err("unsteady lift (Wagner/Jones)"), 86.1, 3.0);
+  EXPECT_NEAR(cfd_err("no dynamic stall (quasi-steady, <= s19)"), 4.6, 3.0);
+  EXPECT_NEAR(cfd_err("spanwise stall spread 5 deg (low-AR stall)"), 30.1, 3.0);
+  // The tandem wake at the shipped coefficients (fitted without it): 74.5 % in session 21 with the
+  // soft stern spring, the pair that meets the wake (32.6 % in session 20, 29.7 % in session 18,
+  // 36.7 % in session 17, 39.6 % in session 16; its runs are chaotic with the mid-chord
+  // direction, README "Variants", so it moves more than the others).
+  EXPECT_NEAR(cfd_err("tandem wake (bow wake at the stern foils)"), 74.5, 3.0);
   // The same switches with their own fitted coefficients (calibration/variants/fitted/, one row
   // per file), I025-L refitted in session 15 with the 3/4-chord force direction (their files set
   // coef.foil_force_midchord = 0): the stall spread refitted to 600 s runs is the one with better
@@ -437,13 +447,13 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   EXPECT_NEAR(after("Q_dynamic_stall", 1), 3.6, 0.2) << r.out;  // O's 4.1 % would fail
   // (Q is the shipped structure since session 20, whose refit from Q's values converged at 102.32
   // against Q's 102.35: the same figures.)
-  // Rows whose CFD figure lies within the wide tolerances above of the shipped 8.9 % (a switch
+  // Rows whose CFD figure lies within the wide tolerances above of the shipped 4.5 % (a switch
   // that silently did nothing would pass them), pinned where they differ from the shipped row
   // (fixed coefficients: deterministic to the printed 0.1 point): without dynamic stall at the
-  // shipped coefficients the tank is at 3.9 % (shipped 3.6), no Michell wave making the CFD
-  // speeds at 9.0 % (8.9).
-  EXPECT_NEAR(after("no dynamic stall (quasi-steady, <= s19)", 1), 3.9, 0.15) << r.out;
-  EXPECT_NEAR(after("no Michell wave making", 0), 9.0, 0.05) << r.out;
+  // shipped coefficients the tank is at 2.9 % (shipped 2.7), no Michell wave making the CFD
+  // speeds at 4.6 % (4.5) (session 21).
+  EXPECT_NEAR(after("no dynamic stall (quasi-steady, <= s19)", 1), 2.9, 0.15) << r.out;
+  EXPECT_NEAR(after("no Michell wave making", 0), 4.6, 0.05) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 0), 10.5, 1.5) << r.out;
   EXPECT_NEAR(after("R_stall_spread", 1), 5.3, 1.5) << r.out;
   EXPECT_NEAR(after("S_tandem_wake", 0), 28.3, 3.0) << r.out;

@@ -68,7 +68,8 @@ struct Variant {
 };
 const std::vector<Variant>& model_variants() {
   static const std::vector<Variant> v = {
-      {"shipped (dyn. stall, LEV, mid-chord, STF hull)", [](Coefficients&) {}},
+      {"shipped (stern spring, dyn. stall, LEV, STF)", [](Coefficients&) {}},
+      {"stern pair with the bow's spring (<= s20)", [](Coefficients& c) { c.hinge_stiffness_stern = 0.0; }},
       {"unsteady lift (Wagner/Jones)", [](Coefficients& c) { c.foil_unsteady = 1.0; }},
       {"no dynamic stall (quasi-steady, <= s19)", [](Coefficients& c) { c.foil_dynamic_stall = 0.0; }},
       {"no vortex lift (quasi-steady stall)", [](Coefficients& c) { c.foil_vortex_lift = 0.0; }},

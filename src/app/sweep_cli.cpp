@@ -424,7 +424,7 @@ CLI::App* add_sweep_command(CLI::App& app, std::function<int()>& run) {
   o->heading_opt = c->add_option("--heading", o->heading, "head | following | head,following");
   c->add_option("--sea-states", o->sea_states, "CSV wave_height_m,wavelength_m,heading,weight (# comments); replaces the three options above");
   c->add_option("--threads", o->threads, "worker threads (default: hardware concurrency)");
-  c->add_flag("--band", o->band, "also compute velocity_std_mps, the +-1 sigma band of V_C from the coefficient covariance (as forecast does; ~17 extra forecasts per case)");
+  c->add_flag("--band", o->band, "also compute velocity_std_mps, the +-1 sigma band of V_C from the coefficient covariance (as forecast does; ~19 extra forecasts per case)");
   c->add_option("--summary", o->summary, "with --sea-states: also write the weighted mean speed per design (the table printed at the end) to this CSV file");
   c->add_flag("--resume", o->resume, "keep the complete rows of an existing --out file with the same header and run the rest");
   c->add_option("--out", o->out, "output CSV file (overwritten unless --resume)")->required();

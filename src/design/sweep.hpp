@@ -62,7 +62,7 @@ struct SweepSpec {
   /// the CSV's `in_calibration_range` column is 1 or 0 per case, otherwise empty.
   std::optional<CalibrationEnvelope> envelope;
   /// The coefficient covariance for the +-1 sigma band of V_C (`sweep --band`): when set, every
-  /// ok row gets velocity_std_mps (2 n + 1 extra fixed-window forecasts per case, ~17 for the
+  /// ok row gets velocity_std_mps (2 n + 1 extra fixed-window forecasts per case, ~19 for the
   /// shipped fit); otherwise that column is empty.
   std::optional<CoefficientCovariance> band;
 };

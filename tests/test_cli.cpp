@@ -853,6 +853,46 @@ TEST(Cli, SignalGuardKeepsIgnoredSignalsIgnored) {
 // it), `simulate --out` over a source file or the program itself. Now an existing file is
 // replaced only when wavecat wrote it (its first line), and a file another process holds the
 // output lock on (a running sweep) is not replaced at all.
+// Reference: the session-21 review. A file wavecat wrote could be replaced by any other wavecat
+// output: `simulate --out calibration/coefficients.toml` turned the shipped calibration into a
+// CSV (every later forecast then failed), `balance --out best.toml` an optimised vessel. Now an
+// existing wavecat output is replaced only by one of its own kind (its first line).
+TEST(Cli, OutputsReplaceOnlyWavecatFilesOfTheirOwnKind) {
+  const fs::path d = temp_path("kinds");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string coef = (d / "coefficients.toml").string(), vessel = (d / "best.toml").string(),
+                    table = (d / "s.csv").string();
+  fs::copy_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/coefficients.toml", coef);
+  const std::string coef_text = read_file(coef);
+  const std::string opt = "optimise --vary foil1.x=0.4:0.6 --wave-height 0.2 --wavelength 8 --max-evals 2 --duration 30";
+  ASSERT_EQ(wavecat(opt + " --out-vessel " + quote(vessel)).status, 0);
+  ASSERT_EQ(wavecat("simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(table)).status, 0);
+  const std::string vessel_text = read_file(vessel), table_text = read_file(table);
+  const struct { std::string cmd, expect; } refused[] = {
+      {"simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(coef), "is a wavecat coefficients file"},
+      {"balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(vessel), "is a wavecat vessel file"},
+      {"sweep --wave-height 0.2 --wavelength 8 --duration 20 --out " + quote(coef), "is a wavecat coefficients file"},
+      {opt + " --out-vessel " + quote(table), "is a wavecat table (CSV)"},
+      {opt + " --history " + quote(vessel), "is a wavecat vessel file"},
+      {"calibrate --out " + quote(vessel) + " --report " + quote((d / "R.md").string()), "is a wavecat vessel file"},
+  };
+  for (const auto& r : refused) {
+    const Result x = wavecat(r.cmd);
+    EXPECT_EQ(x.status, 1) << r.cmd;
+    EXPECT_EQ(lines_of(x.err).size(), 1u) << r.cmd << ": " << x.err;
+    EXPECT_NE(x.err.find(r.expect), std::string::npos) << r.cmd << ": " << x.err;
+  }
+  EXPECT_EQ(read_file(coef), coef_text);
+  EXPECT_EQ(read_file(vessel), vessel_text);
+  EXPECT_EQ(read_file(table), table_text);
+  EXPECT_FALSE(fs::exists(d / "R.md"));
+  // The same kind is replaced as before.
+  EXPECT_EQ(wavecat("simulate --wave-height 0.25 --wavelength 8 --duration 12 --out " + quote(table)).status, 0);
+  EXPECT_EQ(wavecat(opt + " --out-vessel " + quote(vessel)).status, 0);
+  fs::remove_all(d);
+}
+
 TEST(Cli, OutputsReplaceOnlyFilesWavecatWrote) {
   const fs::path d = temp_path("foreign");
   fs::remove_all(d);

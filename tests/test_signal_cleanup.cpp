@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <filesystem>
+#include <stdexcept>
 
 #include "io/files.hpp"
 
@@ -43,4 +45,27 @@ TEST(SignalCleanup, DispositionsComeBackWhateverOrderTheGuardsEnd) {
   }
   EXPECT_EQ(disposition(SIGTERM), SIG_DFL);
   std::signal(SIGHUP, SIG_DFL);
+}
+
+// Reference: the session-21 review. calibrate writes its report and its coefficients as one
+// output (write_files_atomically); with `--out /dev/full` the report was renamed into place and
+// then the device failed, leaving a new report beside the old coefficients. A device (written in
+// place, no temporary) is now written before any rename, so its failure leaves every file as it
+// was.
+TEST(AtomicWrites, AFailingDeviceLeavesTheOtherFilesUnwritten) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::filesystem::path d = std::filesystem::temp_directory_path() / "wavecat_atomic_dev_full";
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  const std::string report = (d / "R.md").string();
+  EXPECT_THROW(wavecat::write_files_atomically({{report, "# Calibration report\nnew\n", "--report"},
+                                                {"/dev/full", "# Model coefficients fitted by `wavecat calibrate`\n", "--out"}}),
+               std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(report));
+  EXPECT_FALSE(std::filesystem::exists(report + ".tmp"));
+  // With a device that works the regular file is written as well.
+  wavecat::write_files_atomically({{report, "# Calibration report\nnew\n", "--report"},
+                                   {"/dev/null", "# Model coefficients fitted by `wavecat calibrate`\n", "--out"}});
+  EXPECT_TRUE(std::filesystem::exists(report));
+  std::filesystem::remove_all(d);
 }

@@ -192,7 +192,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   // `--vessel F --out-vessel F` updates the user's vessel file in place, as asked; any other
   // existing file must be one wavecat wrote (io/files.hpp resolve_output).
   if (!o.out_vessel.empty() && same_file(o.out_vessel, vessel_path)) permit_replacing(o.out_vessel);
-  if (!o.out_vessel.empty() && resolve_output(o.out_vessel, "--out-vessel").in_place)
+  if (!o.out_vessel.empty() && resolve_output(o.out_vessel, "--out-vessel", true, OutputKind::Vessel).in_place)
     throw std::runtime_error("--out-vessel " + o.out_vessel + ": not a regular file (the written vessel is read back); give a file name");
 
   // Each sea state once, before the first evaluation and before any file is written: a wave
@@ -216,7 +216,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   std::unique_ptr<CheckedLineWriter> hist;
   std::unique_ptr<OutputFileLock> hist_lock;  // one writer per history file (io/files.hpp)
   if (!o.history.empty()) {
-    resolve_output(o.history, "--history");  // not over a file wavecat did not write (io/files.hpp)
+    resolve_output(o.history, "--history", true, OutputKind::Table);  // not over a file wavecat did not write (io/files.hpp)
     hist_lock = std::make_unique<OutputFileLock>("--history", o.history);
     hist = std::make_unique<CheckedLineWriter>("--history", o.history, false, true);  // watchable
     hist->line("# wavecat optimise: " + command_summary(o, spec, vessel_path, coef_path));

@@ -343,7 +343,31 @@ void permit_replacing(const std::string& path) {
   g_permitted.push_back(path);
 }
 
-OutputTarget resolve_output(const std::string& path, const std::string& option, bool only_wavecat_outputs) {
+OutputKind output_kind_of(const std::string& first_line) {
+  if (first_line.rfind("# Model coefficients fitted by `wavecat calibrate`", 0) == 0) return OutputKind::Coefficients;
+  if (first_line.rfind("# Calibration report", 0) == 0) return OutputKind::Report;
+  if (first_line.rfind("# wavecat optimise: best design", 0) == 0) return OutputKind::Vessel;
+  if (first_line.rfind("# wavecat ", 0) == 0) return OutputKind::Table;
+  return OutputKind::Any;
+}
+
+const char* output_kind_name(OutputKind k) {
+  switch (k) {
+    case OutputKind::Table: return "table (CSV)";
+    case OutputKind::Vessel: return "vessel file (optimise --out-vessel)";
+    case OutputKind::Coefficients: return "coefficients file (calibrate)";
+    case OutputKind::Report: return "calibration report";
+    case OutputKind::Any: break;
+  }
+  return "file";
+}
+
+namespace {
+std::string first_line_of(const std::string& text) { return text.substr(0, text.find('\n')); }
+}  // namespace
+
+OutputTarget resolve_output(const std::string& path, const std::string& option, bool only_wavecat_outputs,
+                            OutputKind kind) {
   OutputTarget t;
   t.path = follow_links(path, t.fd);
   if (t.fd >= 0) {
@@ -380,6 +404,13 @@ OutputTarget resolve_output(const std::string& path, const std::string& option, 
     if (first.size() > 60) shown += "...";
     throw std::runtime_error(where(path, option) + ": exists and is not a wavecat output (its first line is \"" + shown +
                              "\"); wavecat replaces only files it wrote: remove it or choose another name");
+  }
+  if (only_wavecat_outputs && kind != OutputKind::Any && !replacing_permitted(t.path)) {
+    const OutputKind there = output_kind_of(first);
+    if (there != OutputKind::Any && there != kind)
+      throw std::runtime_error(where(path, option) + ": exists and is a wavecat " + output_kind_name(there) +
+                               ", and this writes a " + output_kind_name(kind) +
+                               ": remove it or choose another name");
   }
   require_not_locked_elsewhere(t.path, where(path, option));
   require_writable_directory(t.path, where(path, option));
@@ -464,7 +495,7 @@ void write_in_place(const OutputTarget& target, const std::string& text, const s
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& option) {
-  const OutputTarget target = resolve_output(path, option);
+  const OutputTarget target = resolve_output(path, option, true, output_kind_of(first_line_of(text)));
   if (target.in_place) return write_in_place(target, text, where(path, option));
   const std::string tmp = target.path + ".tmp";
   const TempFileGuard guard(tmp);
@@ -474,7 +505,8 @@ void write_file_atomically(const std::string& path, const std::string& text, con
 
 void write_files_atomically(const std::vector<FileToWrite>& files) {
   std::vector<OutputTarget> targets;
-  for (const FileToWrite& f : files) targets.push_back(resolve_output(f.path, f.option));
+  for (const FileToWrite& f : files)
+    targets.push_back(resolve_output(f.path, f.option, true, output_kind_of(first_line_of(f.text))));
   std::vector<std::string> temps(files.size());  // empty for in-place targets
   auto remove_temps = [&](std::size_t from) {
     for (std::size_t i = from; i < temps.size(); ++i)
@@ -490,6 +522,18 @@ void write_files_atomically(const std::vector<FileToWrite>& files) {
       throw;
     }
   }
+  // Devices, FIFOs and descriptors (/dev/null, /dev/stdout) have no temporary: written before
+  // any rename, so one that fails (/dev/full) leaves every file as it was (calibrate left its
+  // renamed report beside an unwritten --out /dev/full; session-21 review).
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (!targets[i].in_place) continue;
+    try {
+      write_in_place(targets[i], files[i].text, where(files[i].path, files[i].option));
+    } catch (...) {
+      remove_temps(0);
+      throw;
+    }
+  }
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (temps[i].empty()) continue;
     try {
@@ -499,9 +543,6 @@ void write_files_atomically(const std::vector<FileToWrite>& files) {
       throw;
     }
   }
-  // Devices, FIFOs and descriptors (/dev/null, /dev/stdout) have no temporary: written last.
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (targets[i].in_place) write_in_place(targets[i], files[i].text, where(files[i].path, files[i].option));
 }
 
 void require_output_directory(const std::string& path, const std::string& option) {

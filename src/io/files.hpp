@@ -46,9 +46,22 @@ struct OutputTarget {
   unsigned mode = 0;      ///< its permission bits (0777 part)
   unsigned uid = 0, gid = 0;
 };
+/// What a wavecat output file is, read from its first line: a table (CSV of simulate, sweep,
+/// balance, optimise --history, sweep --summary: "# wavecat CMD ..."), a vessel file written by
+/// `optimise --out-vessel` ("# wavecat optimise: best design ..."), a coefficients file or a
+/// calibration report (calibrate). Any: an empty file, or no expectation.
+enum class OutputKind { Any, Table, Vessel, Coefficients, Report };
+/// The kind of the text whose first line is `first_line` (Any when it is not a wavecat output).
+OutputKind output_kind_of(const std::string& first_line);
+const char* output_kind_name(OutputKind k);  ///< "table (CSV)", "vessel file", ...
+
 /// `only_wavecat_outputs` false skips the first-line check (a caller that checks the file's kind
-/// itself, as `sweep --resume` does with a more specific message).
-OutputTarget resolve_output(const std::string& path, const std::string& option = "", bool only_wavecat_outputs = true);
+/// itself, as `sweep --resume` does with a more specific message). `kind` (not Any): an existing
+/// wavecat output of another kind is refused too, so a mistyped `--out` does not turn the
+/// shipped coefficients or an optimised vessel into a CSV (session-21 review; before, any file
+/// wavecat had written could be replaced by any of its outputs).
+OutputTarget resolve_output(const std::string& path, const std::string& option = "", bool only_wavecat_outputs = true,
+                            OutputKind kind = OutputKind::Any);
 
 /// Lets resolve_output replace the existing file `path` although wavecat did not write it: for an
 /// explicit in-place update (`optimise --vessel F --out-vessel F`). For the rest of the process.
@@ -83,7 +96,8 @@ class StdioStreamBuf : public std::streambuf {
   std::FILE* f_;
 };
 
-/// Writes text to path.tmp and renames it over path (resolve_output: links followed, devices,
+/// Writes text to path.tmp and renames it over path (an existing wavecat output must be of the
+/// text's own kind, output_kind_of its first line) (resolve_output: links followed, devices,
 /// FIFOs and descriptors written in place, an existing file's mode and owner kept); removes the
 /// temporary and throws std::runtime_error "OPTION PATH: cannot write file (...)" on any failure.
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& option = "");
@@ -94,7 +108,8 @@ void write_file_atomically(const std::string& path, const std::string& text, con
 /// coefficients and report: a report directory that could not be written used to leave the new
 /// coefficients without their report). A rename that fails after earlier ones succeeded leaves
 /// those in place (so give the least important file first) and removes the other temporaries.
-/// In-place targets (devices, descriptors) are written after the renames. Each item: path,
+/// In-place targets (devices, descriptors) are written after the temporaries and before the
+/// renames, so a device that fails (/dev/full) leaves no file replaced either. Each item: path,
 /// text, option for errors.
 struct FileToWrite {
   std::string path, text, option;

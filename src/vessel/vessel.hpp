@@ -103,7 +103,7 @@ struct Coefficients {
   /// gives neither spring, and nothing makes the two pairs share one: the bow foils meet the
   /// waves' and the bow's larger relative motion. Fitted since session 21 (calibration/README.md,
   /// "Session 21"). (0 rather than 1 as "off", so files and sweeps written before it mean the
-  /// same; a spring-less stern pair is foil2.stiffness = 0.)
+  /// same.)
   double hinge_stiffness_stern = 0.0;
   /// Direction of the foils' circulatory force (hydro/foil.hpp circulatory_force): lift
   /// perpendicular to, drag along, the flow relative to the 3/4-chord point (0: the model of

@@ -162,12 +162,13 @@ int run_calibrate(const CalibrateOptions& o) {
   if (!o.start_file.empty() && same_file(out, o.start_file)) permit_replacing(out);
   // The report's default place is beside the coefficients; a device or descriptor (/dev/null,
   // /dev/stdout) has no "beside": `--out /dev/null` wrote /dev/REPORT.md.
+  // (The same-file refusal first: it is the more specific message when the file exists.)
+  if (same_file(out, report))
+    throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
   if (resolve_output(out, "--out", true, OutputKind::Coefficients).in_place && o.report.empty())
     throw std::invalid_argument("--out " + out + ": not a regular file, so the report has no default place "
                                 "beside it; give --report FILE as well");
   resolve_output(report, "--report", true, OutputKind::Report);
-  if (same_file(out, report))
-    throw std::invalid_argument("--report " + report + ": the same file as --out; give the report another name");
   // Ctrl-C or kill during the fit says what was (not) written, as sweep and optimise do.
   FitResult r;
   std::vector<FitConsistencyRow> consistency;

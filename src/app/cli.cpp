@@ -147,7 +147,7 @@ void print_table(const CaseSpec& cs, const ForecastResult& r, const char* comman
             << (s.steady ? "yes" : "NO") << "  "
             << (s.steady ? "after " + num(s.time_to_steady, 4) + " s"
                          : "the means are over the last " + std::to_string(s.periods_averaged) +
-                               " periods of a run that had not settled: a longer --duration" +
+                               (s.periods_averaged == 1 ? " period" : " periods") + " of a run that had not settled: a longer --duration" +
                                (std::string(command) == "simulate" ? " (or forecast) settles it" : " may settle it"))
             << "\n";
   std::cout << "  " << std::left << std::setw(28) << "run" << std::right << std::setw(12)

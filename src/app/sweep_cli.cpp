@@ -106,8 +106,9 @@ std::string command_summary(const SweepOptions& o, const SweepSpec& spec, std::s
        format_g(o.duration) + " --vessel " + vessel_path + " --coefficients " + coef_path;
   for (const auto& a : o.sets) s += " --set " + a;
   if (o.band) s += " --band";
-  s += " (" + std::to_string(ncases) + " cases: " + std::to_string(design_count(spec)) + " designs x " +
-       std::to_string(sea_state_count(spec)) + " sea states)";
+  auto count = [](std::size_t n, const char* one) { return std::to_string(n) + " " + one + (n == 1 ? "" : "s"); };
+  s += " (" + count(ncases, "case") + ": " + count(design_count(spec), "design") + " x " +
+       count(sea_state_count(spec), "sea state") + ")";
   // The varied parameters' columns carry their `wavecat params` names (the design issue asks for
   // them unchanged), so their units are stated here.
   if (!spec.parameters.empty()) {

@@ -184,3 +184,25 @@ TEST(Towing, UnsteadyLiftKeepsAPositiveThrustBelowTheQuasiSteadyOne) {
   EXPECT_GT(us, 0.1 * qs);
   EXPECT_LT(us, qs);
 }
+
+// Reference: the session-21 review. Towed in following 8 m waves at their celerity (3.534 m/s;
+// the carriage holds ~3.47 m/s, so the waves overtake the hull every ~200 s), a 360 s run
+// completes no whole encounter period after the ramp, and the error said it was "too short ...
+// (needs more than ~10 s ... whole periods of ~2.26 s)": the wave period, not the encounter
+// period that made it too short. It now names the measured encounter period.
+TEST(Towing, NearTheCelerityTheTooShortErrorNamesTheEncounterPeriod) {
+  wavecat::CaseSpec cs = towed_case(0.25, 3.534);
+  // The shipped coefficients, as `forecast` runs it (with the built-in ones the carriage holds
+  // 3.515 m/s and the waves stop passing altogether: WaveLocked, tests/test_envelope.cpp).
+  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.heading = wavecat::Heading::Following;
+  cs.run.duration = 360.0;
+  try {
+    wavecat::forecast(cs);
+    FAIL() << "expected the too-short refusal";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the boat moves nearly with the waves, so its encounter periods last ~"), std::string::npos) << m;
+    EXPECT_EQ(m.find("needs more than ~10 s"), std::string::npos) << m;
+  }
+}

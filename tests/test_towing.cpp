@@ -206,3 +206,26 @@ TEST(Towing, NearTheCelerityTheTooShortErrorNamesTheEncounterPeriod) {
     EXPECT_EQ(m.find("needs more than ~10 s"), std::string::npos) << m;
   }
 }
+
+// Reference: the short-wave limit of the mean wave force (Faltinsen et al. 1980): total
+// reflection at a wall as wide as both bows, 1/2 rho g zeta^2 (2 B), times the forward-speed
+// factor 1 + 2 omega U / g. The fitted empirical correlation grows as (L / lambda)^2.5 beyond its
+// data (lambda / L = 1.5-3) and, uncapped, gave 162 N in 0.05 m waves of 0.5 m at 0.5 m/s (the
+// limit there is 7.0 N; session-21 review). Now it is capped at that limit; the reflection term
+// beside it (Fujii-Takahashi, with the bow's bluntness) is smaller still, so the total stays
+// below twice the limit.
+TEST(Towing, AddedResistanceInShortWavesStaysBelowTheReflectionLimit) {
+  const double U = 0.5, rho = 1025.0, g = 9.81;
+  for (const auto& [H, lambda] : {std::pair{0.05, 0.5}, std::pair{0.1, 1.0}, std::pair{0.25, 2.0}}) {
+    wavecat::CaseSpec cs = towed_case(H, U);
+    wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
+    cs.wave.wavelength = lambda;
+    const double k = 2.0 * M_PI / lambda, omega = std::sqrt(g * k);  // deep water
+    const double zeta = 0.5 * H;
+    const double limit = 0.5 * rho * g * zeta * zeta * 2.0 * cs.vessel.hull.beam * (1.0 + 2.0 * omega * U / g);
+    const wavecat::ForecastResult r = wavecat::forecast(cs);
+    SCOPED_TRACE("H = " + std::to_string(H) + " m, lambda = " + std::to_string(lambda) + " m");
+    EXPECT_GT(r.summary.hull_added_waves_mean, 0.0);
+    EXPECT_LT(r.summary.hull_added_waves_mean, 2.0 * limit) << "limit " << limit << " N";
+  }
+}

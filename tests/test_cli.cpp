@@ -960,6 +960,18 @@ TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
     EXPECT_EQ(lines_of(text).size(), 1u) << text;
     EXPECT_NE(text.find("cannot write to standard output"), std::string::npos) << text;
   }
+  // simulate writes its summary before it puts the time history in place: with stdout failing
+  // it exits 1 and leaves no CSV (session-21 review: the CSV was left behind).
+  const std::string sim_csv = temp_path("full_sim.csv");
+  fs::remove(sim_csv);
+  const int ss = std::system((quote(WAVECAT_BINARY) + " simulate --wave-height 0.25 --wavelength 8 --duration 12 --out " +
+                              quote(sim_csv) + " > /dev/full 2> " + quote(err)).c_str());
+  ASSERT_TRUE(WIFEXITED(ss));
+  EXPECT_EQ(WEXITSTATUS(ss), 1);
+  EXPECT_EQ(lines_of(read_file(err)).size(), 1u) << read_file(err);
+  EXPECT_NE(read_file(err).find("cannot write to standard output"), std::string::npos) << read_file(err);
+  EXPECT_FALSE(fs::exists(sim_csv));
+  EXPECT_FALSE(fs::exists(sim_csv + ".tmp"));
   // Started with stdout closed (`>&-`) the result has nowhere to go: that is the same failed
   // write, not a success (session 15; it used to exit 0 with the result thrown away). A sweep
   // still writes its whole CSV; only its summary line on stdout is lost, and it says so.

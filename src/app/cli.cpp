@@ -315,8 +315,10 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
     if (!target.in_place) std::remove(tmp.c_str());
     throw;
   }
-  if (!target.in_place) commit_temporary(tmp, target, "--out");
-  if (locked) throw WaveLocked(*locked + " (time history written to " + out_path + ")");
+  if (locked) {
+    if (!target.in_place) commit_temporary(tmp, target, "--out");
+    throw WaveLocked(*locked + " (time history written to " + out_path + ")");
+  }
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
     add_towed_json(j, cs, r);
@@ -328,6 +330,19 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
     print_signs();
     std::cout << "  time history written to " << out_path << "\n";
   }
+  // The summary must reach standard output before the time history is put in place: with
+  // `> /dev/full` the command failed and still left the CSV (review, session 21). (The shell's
+  // redirection is checked again, with its message, by run_cli.)
+  errno = 0;
+  std::cout.flush();
+  const int err = errno;
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    if (!target.in_place) std::remove(tmp.c_str());
+    throw std::runtime_error(std::string("cannot write to standard output") +
+                             (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) +
+                             "; the time history was not written");
+  }
+  if (!target.in_place) commit_temporary(tmp, target, "--out");
   return 0;
 }
 

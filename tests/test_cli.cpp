@@ -415,6 +415,13 @@ TEST(Cli, NoBandGivesTheSameSpeedWithoutTheSigmaBand) {
   // 0.0611 in session 15), within 20 %.
   ASSERT_TRUE(jb["velocity_std_mps"].is_number()) << b.out;
   EXPECT_NEAR(jb["velocity_std_mps"].get<double>(), 0.0148, 0.2 * 0.0148);
+  // coef.hinge_stiffness_stern = 0 switches the stern pair to the bow's multiplier: the band's
+  // difference must not step across that switch (0.103 m/s when its lower point was 0, review;
+  // 0.0248 m/s with the term left out there, session 21).
+  const Result c = wavecat("forecast --wave-height 0.25 --wavelength 8 --json --set coef.hinge_stiffness_stern=0");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const nlohmann::json jc = nlohmann::json::parse(c.out);
+  EXPECT_LT(jc["velocity_std_mps"].get<double>(), 0.04) << c.out;
 }
 
 // `calibrate --out` into a directory that does not exist fails at once, naming the directory,

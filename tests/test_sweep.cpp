@@ -633,6 +633,8 @@ TEST(SweepCli, SummaryFileHoldsTheWeightedMeans) {
   for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
            {"sweep --wave-height 0.2 --wavelength 8 --duration 20 --out n.csv --summary nw.csv", "--summary: needs --sea-states"},
            {"sweep --sea-states seas.csv --duration 20 --out n.csv --summary n.csv", "--summary n.csv: the same file as --out"},
+           // (The same file by another name, before either exists: it overwrote the rows; review.)
+           {"sweep --sea-states seas.csv --duration 20 --out n.csv --summary ./n.csv", "--summary ./n.csv: the same file as --out"},
            {"sweep --sea-states seas.csv --duration 20 --out n.csv --summary /proc/nw.csv", "--summary /proc/nw.csv: cannot write"}}) {
     const CliRun bad = run_wavecat(args, d);
     EXPECT_EQ(bad.rc, 1) << args;

@@ -205,13 +205,24 @@ TEST(Towing, NearTheCelerityTheTooShortErrorNamesTheEncounterPeriod) {
     EXPECT_NE(m.find("the boat moves nearly with the waves, so its encounter periods last ~"), std::string::npos) << m;
     EXPECT_EQ(m.find("needs more than ~10 s"), std::string::npos) << m;
   }
+  // A short run in which not one encounter period completes (3.3 m/s: ~24 s periods, 20 s run)
+  // names the time since the ramp as a lower bound.
+  cs.build.switches.tow_speed = 3.3;
+  cs.run.duration = 20.0;
+  try {
+    wavecat::forecast(cs);
+    FAIL() << "expected the too-short refusal";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("encounter periods last more than 15 s"), std::string::npos) << m;
+  }
 }
 
 // Reference: the short-wave limit of the mean wave force (Faltinsen et al. 1980): total
 // reflection at a wall as wide as both bows, 1/2 rho g zeta^2 (2 B), times the forward-speed
 // factor 1 + 2 omega U / g. The fitted empirical correlation grows as (L / lambda)^2.5 beyond its
 // data (lambda / L = 1.5-3) and, uncapped, gave 162 N in 0.05 m waves of 0.5 m at 0.5 m/s (the
-// limit there is 7.0 N; session-21 review). Now it is capped at that limit; the reflection term
+// limit there is 6.7 N; session-21 review). Now it is capped at that limit; the reflection term
 // beside it (Fujii-Takahashi, with the bow's bluntness) is smaller still, so the total stays
 // below twice the limit.
 TEST(Towing, AddedResistanceInShortWavesStaysBelowTheReflectionLimit) {

@@ -190,8 +190,7 @@ int cmd_sweep(const SweepOptions& o) {
   if (!o.summary.empty()) {
     if (o.sea_states.empty())
       throw std::invalid_argument("--summary: needs --sea-states (the file holds the weighted mean speed per design over them)");
-    std::error_code ec;
-    if (o.summary == o.out || std::filesystem::equivalent(o.summary, o.out, ec))
+    if (same_file(o.summary, o.out))  // canonical paths: also ./s.csv, links, files not there yet
       throw std::invalid_argument("--summary " + o.summary + ": the same file as --out; give it another name");
   }
   std::string vessel_path, coef_path;

@@ -175,9 +175,17 @@ VelocityUncertainty velocity_uncertainty(const CaseSpec& cs, const CoefficientCo
     const ParamInfo* p = find_parameter(cov.names[i]);
     const double x = get_parameter(*p, cs.vessel, cs.coef);
     const double h = cov.sigma[static_cast<Eigen::Index>(i)];
-    const double lo = std::max(p->min, x - h), hi = std::min(p->max, x + h);
+    double lo = std::max(p->min, x - h), hi = std::min(p->max, x + h);
     Vessel v = cs.vessel;
     Coefficients a = cs.coef, b = cs.coef;
+    if (p->later_switch) {
+      // A switch whose 0 means "off" (coef.hinge_stiffness_stern = 0: the stern pair takes the
+      // bow's multiplier): the difference must not step onto 0, a jump to another model (the band
+      // at 0.25 m / 8 m went 0.015 -> 0.10 m/s at 0; review), and at 0 the term is off, so it
+      // contributes nothing.
+      if (x == 0.0) lo = hi = 0.0;
+      else lo = std::max(lo, 0.5 * x);
+    }
     set_parameter(*p, lo, v, a);
     set_parameter(*p, hi, v, b);
     hs[i] = hi - lo;

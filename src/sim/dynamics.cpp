@@ -170,12 +170,14 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
             cf.added_resistance_empirical * (a2 / a2_ref) * m.added_resistance_length_factor;
         // Capped at the short-wave limit: no mean wave force exceeds that of total reflection
         // at a wall as wide as both bows, 1/2 rho g zeta^2 (2 B), times the forward-speed factor
-        // of the short-wave asymptote, 1 + 2 omega U / g (Faltinsen et al. 1980; U signed as
-        // Fn above, so it falls in following seas). The correlation is fitted at
+        // of the short-wave asymptote, 1 + 2 omega U / g (Faltinsen et al. 1980), U the speed
+        // INTO the waves, signed (a boat drifting back in head seas, or running with following
+        // ones, gets a lower cap; the |u| of Fn above is the fit's convention, the cap is not
+        // fitted). The correlation is fitted at
         // lambda / L = 1.5-3, where it stays below the cap (every paper cell: the shipped
         // figures are unchanged), and grows as (L / lambda)^m beyond; without the cap, waves of
         // 0.5-1 m pushed the boat back with 10-50 times the reflection limit (review, session 21).
-        const double U = following ? -u : std::abs(u);
+        const double U = following ? -u : u;
         const double cap = 0.5 * rho * g * za * za * (2.0 * B) *
                            std::max(0.0, 1.0 + 2.0 * m.wave.omega() * U / g);
         Raw += std::min(2.0 * sigma * rho * g * za * za * B * B / L, cap);

@@ -458,15 +458,17 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     // Encounter periods much longer than the wave's (a boat moving nearly with the waves, e.g.
     // towed close to their celerity in following seas): the message names the measured one, not
     // the wave period it would otherwise quote ("needs more than ~10 s" of a 360 s run; review).
-    double longest = 0.0;
+    // (The open interval since the last boundary, or since the ramp, counts as a lower bound:
+    // with no period completed at all the encounter period is at least that long.)
+    double longest = std::isfinite(t_ref) ? s.t - t_ref : 0.0;
     for (const Window& p : periods) longest = std::max(longest, p.length());
     if (waves && longest > 2.0 * m.wave.period()) {
       char b[320];
       std::snprintf(b, sizeof b,
                     "duration = %.10g s: too short for one whole encounter period after start-up: the boat moves "
-                    "nearly with the waves, so its encounter periods last ~%.0f s (the wave period is %.2f s); a longer "
+                    "nearly with the waves, so its encounter periods last %s%.0f s (the wave period is %.2f s); a longer "
                     "--duration, or another speed or heading",
-                    opt.duration, longest, m.wave.period());
+                    opt.duration, periods.empty() ? "more than " : "~", longest, m.wave.period());
       throw std::invalid_argument(b);
     }
     throw too_short_for_a_period(opt.duration, m.ramp_time, m.wave.period());

@@ -15,8 +15,8 @@ namespace {
 // 89.0 (its fitted coefficients below, from its REPORT), fitted 0.25 m / 8 m with a 300 s window
 // of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
 // metastable (that set was fitted with the 3/4-chord force direction, set below: the built-in
-// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6821 m/s,
-// forecast 0.6805, calibration/REPORT.md, session 20; 0.6747 in sessions 18-19, 0.7056 in 17) is steady well inside both runs and must not be flagged, at
+// default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6882 m/s,
+// forecast 0.6875, calibration/REPORT.md, session 21; 0.6805 in session 20, 0.6747 in sessions 18-19, 0.7056 in 17) is steady well inside both runs and must not be flagged, at
 // dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   Vessel v;

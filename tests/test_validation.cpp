@@ -171,7 +171,8 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
   // same 2.5 % rule. Session 20: with the session-18/19 set one cell, 0.20 m / 6 m, was a plateau
   // that forecast and window both reported (0.530 / 0.539 m/s) and the boat left after ~400 s
   // for 0.600 m/s (+13 %; test_fit_consistency.cpp keeps that case); with the shipped set (dynamic
-  // stall) every long run is within 0.5 % of its forecast.
+  // stall) every long run was within 0.5 % of its forecast; session 21's set (the stern pair's own
+  // spring) within 0.6 % (0.15 m / 12 m: 0.1776 against 0.1787 m/s).
   // Every value names its unit (session-20 review: the JSON had none).
   EXPECT_EQ(j["datasets"]["cfd_velocity"]["unit"], "m/s");
   EXPECT_EQ(j["datasets"]["cfd_thrust"]["unit"], "N");
@@ -383,6 +384,8 @@ TEST(Validate, VariantsAreComparedSideBySide) {
   // and stall variants, not refitted (Wagner/Jones 86.1 %, 70.3 % in session 20; the stall spread
   // 30.1 %): pinned to +-3 points, so a change in the Wagner/Jones states, the separation lag or
   // the stall spread is seen here.
+  // (At this fit the row equals the shipped one to the printed 0.1 point in all four columns,
+  // so it cannot tell a dead vortex-lift switch; tests/test_foil_unsteady.cpp checks the term.)
   EXPECT_NEAR(cfd_err("no vortex lift (quasi-steady stall)"), 4.5, 1.0);
   EXPECT_NEAR(cfd_err("lift/drag on the 3/4-chord flow (<= s15)"), 47.9, 3.0);
   EXPECT_NEAR(cfd_err("no hull forward-speed terms (<= s17)"), 23.5, 3.0);

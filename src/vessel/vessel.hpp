@@ -94,8 +94,8 @@ struct Coefficients {
   /// of the local angle of attack along the span, rad (0 = off: the lifting-line polar stalls
   /// along the whole span at once).
   double foil_stall_spread = 0.0;
-  /// Multiplier on both foil pairs' hinge spring stiffness (foil1/2.stiffness), -. The paper gives
-  /// no spring; the vessel file's 100 N m/rad is an estimate, so calibration may scale it (1 = as
+  /// Multiplier on the bow pair's hinge spring stiffness (foil1.stiffness), and on the stern
+  /// pair's (foil2.stiffness) while hinge_stiffness_stern is 0, -. The paper gives no spring; the vessel file's 100 N m/rad is an estimate, so calibration may scale it (1 = as
   /// in the vessel file).
   double hinge_stiffness = 1.0;
   /// Multiplier on the stern pair's (foil2) hinge spring in place of hinge_stiffness, -; 0 (the

@@ -313,6 +313,10 @@ TEST(Cli, TowedForecastIsLabelledAndReportsTheNetForceWithoutASpeedBand) {
   EXPECT_DOUBLE_EQ(so["tow_speed_mps"].get<double>(), 0.5);
   EXPECT_NEAR(so["net_force_N"].get<double>(),
               so["thrust_total_mean_N"].get<double>() - so["hull_resistance_mean_N"].get<double>(), 1e-9);
+  // And it has forecast's keys: velocity_std_mps is there, null (simulate computes no band; the
+  // key was missing, session-21 review).
+  ASSERT_TRUE(so.contains("velocity_std_mps")) << s.out;
+  EXPECT_TRUE(so["velocity_std_mps"].is_null());
   fs::remove(csv);
 }
 

@@ -321,6 +321,8 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   }
   if (o.json) {
     nlohmann::ordered_json j = result_json(r);
+    // The same keys as forecast --json: simulate computes no band (a time history of one run).
+    j["velocity_std_mps"] = nullptr;
     add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";

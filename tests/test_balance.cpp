@@ -93,7 +93,7 @@ TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
 }
 
 // Consistency of the force bookkeeping: at 0.25 m / 8 m the towed balance point lies just above
-// the self-propelled speed (session 20: 0.704 against 0.680 m/s, 3.4 %; session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
+// the self-propelled speed (session 21: 0.694 against 0.6875 m/s, 0.9 %; session 20: 0.704 against 0.680 m/s, 3.4 %; session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
 // 0.705 m/s, 4.4 %; the free boat's surge
 // oscillation changes its mean forces at one mean speed, README "balance"; until session 15 the
 // two agreed within 1 %). A sign or bookkeeping error in T_S or R_hull (towed, free, or only one
@@ -157,7 +157,7 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   const auto ls = wavecat_test::lines_of(wavecat_test::slurp(d / "b.csv"));
   // Comment, header, 4 rows, then one '# equilibrium' line per equilibrium.
   ASSERT_EQ(ls.size(), 6u + j["equilibria"].size());
-  // The equilibrium lies among the towed speeds (0.704 m/s with the session-20 fit, 0.699 with session 18's).
+  // The equilibrium lies among the towed speeds (0.694 m/s with the session-21 fit, 0.704 with session 20's, 0.699 with session 18's).
   ASSERT_EQ(ls[6].rfind("# equilibrium 0.", 0), 0u) << ls[6];
   const double v_eq = std::stod(ls[6].substr(std::string("# equilibrium ").size()));
   EXPECT_GT(v_eq, 0.65);
@@ -172,6 +172,17 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(row[0], "0.65");
   EXPECT_EQ(std::stod(row[6]), j["points"][0]["net_force_N"].get<double>());
   EXPECT_EQ(row[8], "ok");
+  // A failed point (9 m/s capsizes the towed hull) has every key of an ok one, null, as a sweep's
+  // failed row keeps every column (it had only tow_speed_mps, status and message; review).
+  const auto rf = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0.5,9 --json", d);
+  ASSERT_EQ(rf.rc, 0) << rf.err;
+  const auto jf = nlohmann::json::parse(rf.out);
+  ASSERT_EQ(jf["points"].size(), 2u);
+  EXPECT_EQ(jf["points"][1]["status"], "failed");
+  for (const auto& [key, value] : jf["points"][0].items()) {
+    ASSERT_TRUE(jf["points"][1].contains(key)) << key;
+    if (key != "tow_speed_mps" && key != "status" && key != "message") EXPECT_TRUE(jf["points"][1][key].is_null()) << key;
+  }
 
   const auto bad = wavecat_test::run_wavecat("balance --wave-height 0.25 --wavelength 8 --speeds 0:1:-0.1", d);
   EXPECT_EQ(bad.rc, 1);

@@ -193,6 +193,11 @@ int cmd_balance(const BalanceOptions& o) {
         e["hull_resistance_mean_N"] = s.hull_resistance_mean;
         e["net_force_N"] = p.net_force();
         e["steady"] = s.steady;
+      } else {
+        // A failed point has every key, null, as a sweep's failed row has every column (review).
+        for (const char* k : {"velocity_mean_mps", "thrust_total_mean_N", "thrust_foil1_mean_N", "thrust_foil2_mean_N",
+                              "hull_resistance_mean_N", "net_force_N", "steady"})
+          e[k] = nullptr;
       }
       e["status"] = p.ok ? "ok" : "failed";
       e["message"] = p.message;

@@ -1049,6 +1049,8 @@ TEST(Cli, CalibrateContinuesAHandWrittenStartFileInPlace) {
                            quote(start) + " --out " + quote(start) + " --report " + quote((d / "r.md").string()));
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(read_file(start).rfind("# Model coefficients fitted by `wavecat calibrate`", 0), 0u);
+  // The summary names the report it wrote (it said REPORT.md whatever --report was; review).
+  EXPECT_NE(r.out.find("CFD cells (r.md)"), std::string::npos) << r.out;
   fs::remove_all(d);
 }
 

@@ -229,16 +229,20 @@ int run_calibrate(const CalibrateOptions& o) {
   }
   const FitConsistencyCounts flags = count_flags(consistency);
   const int meta = flags.metastable, step = flags.step_sensitive, lng = flags.long_run_differs;
-  std::printf("  consistency: %d metastable, %d step-sensitive, %d long run differs of %zu CFD cells (REPORT.md)\n",
-              meta, step, lng, consistency.size());
+  // The report by the name it was written to (it said REPORT.md also for --report other.md; review).
+  const std::string report_name = std::filesystem::path(report).filename().string();
+  std::printf("  consistency: %d metastable, %d step-sensitive, %d long run differs of %zu CFD cells (%s)\n",
+              meta, step, lng, consistency.size(), report_name.c_str());
   if (meta + step > 0)
     std::fprintf(stderr, "wavecat calibrate: warning: %d of %zu cells' forecasts do not report the state the fit saw "
-                 "(%d metastable, %d step-sensitive; REPORT.md, 'Consistency of the fit'): the fit describes the "
-                 "window or the step there, not the boat\n", meta + step, consistency.size(), meta, step);
+                 "(%d metastable, %d step-sensitive; %s, 'Consistency of the fit'): the fit describes the "
+                 "window or the step there, not the boat\n", meta + step, consistency.size(), meta, step,
+                 report_name.c_str());
   if (lng > 0)
     std::fprintf(stderr, "wavecat calibrate: note: in %d of %zu cells a %.0f s run ends more than %.1f %% from the "
-                 "forecast (REPORT.md, 'Consistency of the fit'): forecast and fit there describe a plateau the boat "
-                 "leaves later\n", lng, consistency.size(), kLongRunDuration, 100 * kMetastableTolerance);
+                 "forecast (%s, 'Consistency of the fit'): forecast and fit there describe a plateau the boat "
+                 "leaves later\n", lng, consistency.size(), kLongRunDuration, 100 * kMetastableTolerance,
+                 report_name.c_str());
   std::printf("  written: %s, %s\n", out.c_str(), report.c_str());
   return 0;
 }

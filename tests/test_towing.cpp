@@ -23,6 +23,16 @@ wavecat::CaseSpec towed_case(double H, double V) {
   return cs;
 }
 
+// The std::invalid_argument message of a forecast expected to be refused ("" if it ran).
+std::string refusal_of(const wavecat::CaseSpec& cs) {
+  try {
+    wavecat::forecast(cs);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 // Reference: calm-water resistance by hand, R = 1/2 rho S V^2 C_F(Re) (1 + k) + 2 R_W(V), with
@@ -197,25 +207,17 @@ TEST(Towing, NearTheCelerityTheTooShortErrorNamesTheEncounterPeriod) {
   wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
   cs.wave.heading = wavecat::Heading::Following;
   cs.run.duration = 360.0;
-  try {
-    wavecat::forecast(cs);
-    FAIL() << "expected the too-short refusal";
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("the boat moves nearly with the waves, so its encounter periods last ~"), std::string::npos) << m;
-    EXPECT_EQ(m.find("needs more than ~10 s"), std::string::npos) << m;
-  }
+  const std::string m = refusal_of(cs);
+  ASSERT_FALSE(m.empty()) << "expected the too-short refusal";
+  EXPECT_NE(m.find("the boat moves nearly with the waves, so its encounter periods last ~"), std::string::npos) << m;
+  EXPECT_EQ(m.find("needs more than ~10 s"), std::string::npos) << m;
   // A short run in which not one encounter period completes (3.3 m/s: ~24 s periods, 20 s run)
   // names the time since the ramp as a lower bound.
   cs.build.switches.tow_speed = 3.3;
   cs.run.duration = 20.0;
-  try {
-    wavecat::forecast(cs);
-    FAIL() << "expected the too-short refusal";
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("encounter periods last more than 15 s"), std::string::npos) << m;
-  }
+  const std::string m20 = refusal_of(cs);
+  ASSERT_FALSE(m20.empty()) << "expected the too-short refusal";
+  EXPECT_NE(m20.find("encounter periods last more than 15 s"), std::string::npos) << m20;
 }
 
 // Reference: the short-wave limit of the mean wave force (Faltinsen et al. 1980): total

@@ -185,20 +185,15 @@ int cmd_balance(const BalanceOptions& o) {
       const Summary& s = p.result.summary;
       nlohmann::ordered_json e;
       e["tow_speed_mps"] = p.tow_speed;
-      if (p.ok) {
-        e["velocity_mean_mps"] = s.velocity_mean;
-        e["thrust_total_mean_N"] = s.thrust_total_mean;
-        e["thrust_foil1_mean_N"] = s.thrust_mean[0];
-        e["thrust_foil2_mean_N"] = s.thrust_mean[1];
-        e["hull_resistance_mean_N"] = s.hull_resistance_mean;
-        e["net_force_N"] = p.net_force();
-        e["steady"] = s.steady;
-      } else {
-        // A failed point has every key, null, as a sweep's failed row has every column (review).
-        for (const char* k : {"velocity_mean_mps", "thrust_total_mean_N", "thrust_foil1_mean_N", "thrust_foil2_mean_N",
-                              "hull_resistance_mean_N", "net_force_N", "steady"})
-          e[k] = nullptr;
-      }
+      // A failed point has every key, null, as a sweep's failed row has every column (review).
+      auto value = [&](auto x) { return p.ok ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+      e["velocity_mean_mps"] = value(s.velocity_mean);
+      e["thrust_total_mean_N"] = value(s.thrust_total_mean);
+      e["thrust_foil1_mean_N"] = value(s.thrust_mean[0]);
+      e["thrust_foil2_mean_N"] = value(s.thrust_mean[1]);
+      e["hull_resistance_mean_N"] = value(s.hull_resistance_mean);
+      e["net_force_N"] = value(p.net_force());
+      e["steady"] = value(s.steady);
       e["status"] = p.ok ? "ok" : "failed";
       e["message"] = p.message;
       arr.push_back(e);

@@ -253,6 +253,23 @@ int cmd_forecast(const CaseOptions& o) {
   return 0;
 }
 
+/// Flushes what was printed to standard output; false, with the error's errno in `err` (0 when
+/// none is known), when it did not all get there. cout shares stdout's buffer
+/// (sync_with_stdio), so its flush is the failing write: errno is taken there, not after the
+/// second, empty fflush (which reported EIO for /dev/full's ENOSPC). (A write that failed
+/// earlier, while the command ran, leaves no errno.)
+bool flush_stdout(int& err) {
+  errno = 0;
+  std::cout.flush();
+  err = errno;
+  bool failed = !std::cout;
+  if (std::fflush(stdout) != 0) {
+    failed = true;
+    if (err == 0) err = errno;
+  }
+  return !(failed || std::ferror(stdout));
+}
+
 int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   CaseSpec cs = make_case(o, kSimulateDuration);
   cs.run.stop_when_steady = false;
@@ -335,10 +352,8 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   // The summary must reach standard output before the time history is put in place: with
   // `> /dev/full` the command failed and still left the CSV (review, session 21). (The shell's
   // redirection is checked again, with its message, by run_cli.)
-  errno = 0;
-  std::cout.flush();
-  const int err = errno;
-  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+  int err = 0;
+  if (!flush_stdout(err)) {
     if (!target.in_place) std::remove(tmp.c_str());
     throw std::runtime_error(std::string("cannot write to standard output") +
                              (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) +
@@ -532,19 +547,8 @@ int run_cli(int argc, char** argv) {
   // exited 0 with nothing written (session-13 audit). The stream's error shows only when its
   // buffer is flushed, so flush and check once the command is done.
   auto checked_stdout = [](int rc) {
-    // cout shares stdout's buffer (sync_with_stdio), so its flush is the failing write: take
-    // errno there, not after the second, empty fflush (which reported EIO for /dev/full's ENOSPC).
-    errno = 0;
-    std::cout.flush();
-    int err = errno;
-    bool failed = !std::cout;
-    if (std::fflush(stdout) != 0) {
-      failed = true;
-      if (err == 0) err = errno;
-    }
-    failed = failed || std::ferror(stdout);
-    if (!failed) return rc;
-    // (A write that failed earlier, while the command ran, left no errno to report.)
+    int err = 0;
+    if (flush_stdout(err)) return rc;
     std::cerr << "wavecat: error: cannot write to standard output"
               << (err ? std::string(" (") + std::strerror(err) + ")" : std::string()) << "\n";
     return rc != 0 ? rc : 1;

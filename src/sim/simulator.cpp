@@ -403,10 +403,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // or w_e < -2 % of omega (overtaking: the phase runs backward, which the period bookkeeping
   // does not follow); or no period for ten wave periods and 3x the longest one at all. A boat slipping slowly through long
   // encounter periods still gets its average.
+  double longest = 0.0;  // the longest completed encounter period, s
+  for (const Window& p : periods) longest = std::max(longest, p.length());
   if (waves && std::isfinite(t_ref) && s.t > t_ref) {
     const double since = s.t - t_ref;
-    double longest = 0.0;
-    for (const Window& p : periods) longest = std::max(longest, p.length());
     const double we = (phase(s) - psi_ref) / since;
     const double c = om / k, v = (om - we) / k;  // both along the waves' direction of travel
     const bool towed = std::isfinite(m.switches.tow_speed);
@@ -460,15 +460,14 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     // the wave period it would otherwise quote ("needs more than ~10 s" of a 360 s run; review).
     // (The open interval since the last boundary, or since the ramp, counts as a lower bound:
     // with no period completed at all the encounter period is at least that long.)
-    double longest = std::isfinite(t_ref) ? s.t - t_ref : 0.0;
-    for (const Window& p : periods) longest = std::max(longest, p.length());
-    if (waves && longest > 2.0 * m.wave.period()) {
+    const double at_least = std::max(longest, std::isfinite(t_ref) ? s.t - t_ref : 0.0);
+    if (waves && at_least > 2.0 * m.wave.period()) {
       char b[320];
       std::snprintf(b, sizeof b,
                     "duration = %.10g s: too short for one whole encounter period after start-up: the boat moves "
                     "nearly with the waves, so its encounter periods last %s%.0f s (the wave period is %.2f s); a longer "
                     "--duration, or another speed or heading",
-                    opt.duration, periods.empty() ? "more than " : "~", longest, m.wave.period());
+                    opt.duration, periods.empty() ? "more than " : "~", at_least, m.wave.period());
       throw std::invalid_argument(b);
     }
     throw too_short_for_a_period(opt.duration, m.ramp_time, m.wave.period());

@@ -637,7 +637,7 @@ TEST(Cli, DurationBoundsTheWholeForecast) {
     const Result r = wavecat("forecast --no-band --json --wave-height 0.25 --wavelength 8 --duration " + std::to_string(d));
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_LE(j["simulated_time_s"].get<double>(), d + 0.025 + 1e-9) << d;
+    EXPECT_LE(j["simulated_time_s"].get<double>(), d + 0.04 + 1e-9) << d;  // one default step
     EXPECT_GE(j["simulated_time_s"].get<double>(), d - 0.08) << d;  // not steady: it ran to the end
   }
   const Result r = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8 --duration 5");

@@ -425,7 +425,9 @@ TEST(ForecastConvergence, ShippedCoefficientsSpeedChangesLessThanHalfPercentWhen
 // creeps (steady only after ~220 s) and its
 // speed wanders by +-0.6 % between windows at every step (0.2266-0.2292 m/s from 0.03 to
 // 0.00625 s), so 1 % is its floor, not a step effect. Hence: every cell within 1 %, and at
-// most one outside 0.5 %.
+// most one outside 0.5 %. Session 22, the default step 0.04 s against 0.02 s with session 21's
+// set: all 16 within 0.32 % (0.20 m / 6 m; 0.31 % at 0.15 m / 8 m); 0.025 s against 0.0125 s:
+// worst 0.14 %.
 TEST(ForecastConvergence, ShippedCoefficientsMeetTheBudgetOnAllSixteenPaperCells) {
   const double d = RunOptions{}.dt;
   double worst = 0.0;
@@ -467,8 +469,7 @@ TEST(ForecastStillWater, NoWavesMeansNoThrust) {
 // threw the foil through its 2000 N m/rad stop at the forecast's former 0.125 s start-up step
 // ("diverged"), and at 0.05 s it ran but gave a speed 23 % low (0.4 m / 5 m, session 9); the
 // simulator sub-steps contact at <= 0.025 s, so a run at 0.05 s (the default step up to session
-// 9, and any --dt above 0.025 s) splits its steps there, and the default 0.025 s step needs no
-// split. Case: H = 0.4 m, lambda = 4 m (H/lambda = 0.1, below breaking at 1/7), where the bow
+// 9) or at the default 0.04 s (since session 22; any --dt above 0.025 s) splits its steps there. Case: H = 0.4 m, lambda = 4 m (H/lambda = 0.1, below breaking at 1/7), where the bow
 // pair of session 18's fit swings to 38.5 deg, past its 35 deg stops (until session 17 the case
 // was 0.4 m / 5 m, whose foils now stay inside +-31 deg).
 // Reference: the same case run from rest at 0.0125 s, where the contact is resolved without

@@ -222,7 +222,7 @@ TEST(WaveLocked, SimulateKeepsTheTimeHistoryThatShowsTheCapture) {
   EXPECT_NE(r.err.find("(surf-riding)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(time history written to h.csv)"), std::string::npos) << r.err;
   const auto ls = wavecat_test::lines_of(slurp(d / "h.csv"));
-  ASSERT_GT(ls.size(), 800u);  // captured within ~20 s, at 0.025 s
+  ASSERT_GT(ls.size(), 800u);  // simulate runs its 200 s: 5,000 rows at the default 0.04 s
   const auto cols = split_csv_line(ls[1]);
   ASSERT_EQ(cols[2], "u_mps");
   EXPECT_NEAR(std::stod(split_csv_line(ls.back())[2]), 2.4986, 0.002);

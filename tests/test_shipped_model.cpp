@@ -10,7 +10,8 @@
 // vortex-lift start-up model went into the fit, in session 17 after the Michell table's
 // finer speed grid and the refit, and in session 18 when the hull's forward-speed terms of strip
 // theory went into the shipped model and its fit, in session 20 when dynamic stall did, and in
-// session 21 when the stern pair got its own hinge spring;
+// session 21 when the stern pair got its own hinge spring; in session 22 the default step
+// became 0.04 s and the start-up criterion 1 %, which moved these by 0.01-0.07 %;
 // calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
@@ -26,10 +27,10 @@ using wavecat_test::shipped_case;
 // (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
 TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
-      {0.25, 8.0, 0.6874962959, 37.6601},
-      {0.20, 6.0, 0.5245197518, 32.9735},
-      {0.30, 12.0, 0.5140258151, 19.2249},
-      {0.15, 10.0, 0.1983136177, 4.15071},
+      {0.25, 8.0, 0.6880074684, 37.6544},
+      {0.20, 6.0, 0.5246915863, 32.9714},
+      {0.30, 12.0, 0.5141995164, 19.1769},
+      {0.15, 10.0, 0.1983801714, 4.15812},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

@@ -420,11 +420,14 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       load_parameter_file(default_coefficients_path(), true, spec.base.vessel, spec.base.coef);
       spec.base.wave.depth = 10.0;
       spec.base.wave.theory = WaveTheory::Airy;
-      spec.base.run.dt = 0.025;
+      spec.base.run.dt = RunOptions{}.dt;  // the CLI's default step, as in the command above
       spec.base.run.duration = 20.0;
       spec.envelope = load_calibration_envelope(default_coefficients_path());
       const std::string now = sweep_fingerprint(spec, expand_cases(spec));
       EXPECT_NE(ls[0].find("[fingerprint " + now + "]"), std::string::npos) << ls[0] << " / " << now;
+      // The pinned value is for the options of the sweep the comment above names (the 0.3 %
+      // tolerance and --dt 0.025, the default step of sessions 10-21).
+      spec.base.run.dt = 0.025;
       spec.base.run.steady_tolerance = 3e-3;
       // Session 20 added the velocity_std_mps and calibration_range_note columns (the rest of
       // forecast --json's keys) and the --band flag to what is fingerprinted: a new header, so a

@@ -43,10 +43,11 @@ TEST(WarmStart, ReachesTheSameSteadyStateAsARunFromRestOnThePaperGrid) {
   }
   std::cout << "[measured] warm against cold: " << close << " of 16 within 0.5 %, worst "
             << 100.0 * worst << " %\n";
-  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance: 16 of 16
-  // at the 0.025 s default step and 0.2 % steady tolerance (worst 0.45 %; 15 of 16, worst
-  // 0.62 %, with 0.3 %), measured in session 10; at the former 0.05 s it was 13 of 16 (worst
-  // 1.8 %, the wandering cells). 15 leaves one cell for the wander.
+  // Most cells agree to the 0.5 % convergence budget, not just to the branch tolerance: 15 of 16
+  // at the 0.04 s default step (worst 0.68 %, 0.15 m / 8 m, a creeping cell whose run from rest
+  // at 0.04 s is 0.36 % from the 0.0125 s answer; session 22), 16 of 16 at 0.025 s (worst 0.20 %
+  // with session 21's set; 0.45 % in session 10); at 0.05 s in session 10 it was 13 of 16
+  // (worst 1.8 %, the wandering cells). 15 leaves one cell for the wander.
   EXPECT_GE(close, 15);
 }
 

@@ -22,7 +22,7 @@ ForecastResult forecast(const CaseSpec& spec) {
     RunOptions coarse = spec.run;
     coarse.duration = coarse_duration;
     coarse.dt = std::min(3.2 * spec.run.dt, 0.08);
-    coarse.steady_tolerance = 0.02;
+    coarse.steady_tolerance = kStartupSteadyTolerance;
     coarse.average_periods = 1;
     coarse.observer = nullptr;
     State mid;

@@ -9,6 +9,15 @@
 
 namespace wavecat {
 
+/// The start-up's steady criterion (RunOptions::steady_tolerance of the coarse phase): 1 % (2 %
+/// up to session 21). The fine phase re-settles from wherever the start-up left the boat, at the
+/// step that costs 2x as much per simulated second, so a start-up that ends nearer the periodic
+/// state is cheaper overall: over the 1,000-case benchmark sweep 1 % takes 10,200 right-hand
+/// sides a case against 10,470 with 2 % (fine phase 4,390 against 5,310) at the same agreement
+/// with 0.0125 s (119 / 48 cases more than 0.5 / 2.5 % off against 118 / 49); 0.5 % costs more
+/// than it saves in the fine phase (session 22, measured at 0.025 s: 12,810 against 12,430).
+constexpr double kStartupSteadyTolerance = 0.01;
+
 struct CaseSpec {
   Vessel vessel;
   Coefficients coef;
@@ -16,14 +25,14 @@ struct CaseSpec {
   BuildOptions build;
   RunOptions run;
   /// Forecasts (run.stop_when_steady) first run from rest with a start-up step of 3.2 times the
-  /// time step (at most 0.08 s: 0.08 s with the default 0.025 s) and a loose 2 % steady
-  /// criterion, then continue from that state with the requested step and the full criterion.
-  /// The start-up only has to bring the boat near its periodic state; the answer is the fine
-  /// phase's. The model has more than one stable speed in some cells and the start-up decides
-  /// which one a run reaches, so the start-up step is checked against the run from rest at the
-  /// requested step: on all 16 paper cells (tests/test_warm_start.cpp) and, against runs at
-  /// 0.0125 s, on a 1,000-case design sweep, where a 0.08 s start-up leaves 18 cases more than
-  /// 2.5 % away (12 with a 0.04 s one, 36 for the former 0.08 s + 0.05 s scheme). docs/development-log.md, Speed.
+  /// time step (at most 0.08 s: 0.08 s with the default 0.04 s) and the loose steady criterion
+  /// kStartupSteadyTolerance, then continue from that state with the requested step and the full
+  /// criterion. The start-up only has to bring the boat near its periodic state; the answer is
+  /// the fine phase's. The model has more than one stable speed in some cells and the start-up
+  /// decides which one a run reaches, so the start-up is checked against the run from rest at the
+  /// requested step: on all 16 paper cells (tests/test_warm_start.cpp: 15 within 0.5 %, the
+  /// 16th, the creeping 0.15 m / 8 m, at 0.7 %) and, against runs at 0.0125 s, on a 1,000-case
+  /// design sweep (RunOptions::dt). docs/development-log.md, Speed.
   /// Off: one run from rest at run.dt.
   bool warm_start = true;
 };

@@ -38,18 +38,18 @@ constexpr double kMinTimeStep = 1e-3, kMaxTimeStep = 0.2;
 constexpr double kMaxSteps = 2e7;
 
 struct RunOptions {
-  /// Fixed time step, s. 0.025 s (~60-120 steps per encounter period): the forecast's V_C on
-  /// the paper's 16 cells is within 0.5 % of the one at half the step (0.0125 s), the
-  /// convergence budget of the simulator issue, in 15 of them (worst 0.38 %); the 16th,
-  /// 0.15 m / 6 m, is at 0.75 %, the +-0.6 % window-to-window wander of a boat that creeps for
-  /// ~220 s, at any step (tests/test_dynamics.cpp ForecastConvergence). 0.05 s, the default up
-  /// to session 9, met it in 10 of the 16 only: the model has more than one periodic state in
-  /// some cells, and at 0.05 s the discrete dynamics settled on another one (0.15 m / 8 m: 0.230
-  /// against 0.243 m/s at 0.025-0.0125 s, -5.1 %; 0.20 m / 8 m -2.3 %; three more by
-  /// 1.0-1.4 %), and over a 1,000-case design sweep 36 cases were more than 2.5 % from the
-  /// 0.0125 s answer (10 inside the calibrated sea states, two by ~30 %), against 18 (1) with
-  /// this step. docs/development-log.md, Speed.
-  double dt = 0.025;
+  /// Fixed time step, s. 0.04 s (~40-70 steps per encounter period; 0.025 s in sessions 10-21,
+  /// 0.05 s before): the forecast's V_C on the paper's 16 cells is within 0.5 % of the one at
+  /// half the step, the convergence budget of the simulator issue, in all 16 (worst 0.32 %,
+  /// 0.20 m / 6 m; tests/test_dynamics.cpp ForecastConvergence) and within 0.37 % of 0.0125 s.
+  /// Over the 1,000-case benchmark sweep it leaves 119 cases more than 0.5 % and 48 more than
+  /// 2.5 % from the 0.0125 s answer (0.025 s: 108 and 48; 36 and 13 against 32 and 11 of the
+  /// 280 inside the calibrated sea states), most of them boats creeping or drifting backward at
+  /// ~0.05 m/s, for 22 % fewer right-hand sides (session 22). 0.05 s: 150 and 58 (49 and 17).
+  /// The step decides which periodic state a run settles on when it is too coarse: with the
+  /// session-10 model 0.05 s missed the budget in 6 of the 16 cells (0.15 m / 8 m by 5.1 %).
+  /// docs/development-log.md, Speed.
+  double dt = 0.04;
   /// Longest simulated time, s. 360 s (240 s up to session 10): some boats creep for 200-300 s
   /// before they settle; at 240 s 16 of the 280 in-range cases of the 1,000-case benchmark sweep
   /// (H 0.15-0.30 m, lambda 6-12 m) ended "not steady", at 360 s none (docs/development-log.md, Speed).

@@ -8,6 +8,7 @@
 #include <limits>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -213,6 +214,34 @@ TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
   // A head sea at the same height and length passes the boat: an ordinary forecast.
   cs.wave.heading = Heading::Head;
   EXPECT_NO_THROW(forecast(cs));
+}
+
+// A forecast of a captured boat stops ten wave periods after it has been riding the wave (no
+// encounter period for twice the longest one with the mean encounter frequency within 2 % of 0),
+// instead of running the remaining ~300 s of its duration to fail at the end (session 22; it
+// took 9,000 steps at 0.04 s before). A run to the end (simulate) still runs the whole duration.
+// 0.45 m / 4 m following: captured within ~25 s, so the run must end well before 100 s.
+TEST(WaveLocked, AForecastStopsSoonAfterTheCaptureARunToTheEndDoesNot) {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.45;
+  cs.wave.wavelength = 4;
+  cs.wave.heading = Heading::Following;
+  const Model m = build_model(cs.vessel, cs.coef, cs.wave, cs.build);
+  for (const bool to_the_end : {false, true}) {
+    RunOptions o;
+    o.stop_when_steady = !to_the_end;
+    double last_t = 0.0;
+    o.observer = [&](const State& st, const Outputs&) { last_t = st.t; };
+    EXPECT_THROW(run(m, rest_state(m), o), WaveLocked) << to_the_end;
+    std::cout << "[measured] surf-riding at 0.45 m / 4 m following, " << (to_the_end ? "run to the end" : "forecast")
+              << ": stopped at t = " << last_t << " s\n";
+    if (to_the_end)
+      EXPECT_NEAR(last_t, o.duration, o.dt);
+    else
+      EXPECT_LT(last_t, 100.0);
+  }
 }
 
 TEST(WaveLocked, SimulateKeepsTheTimeHistoryThatShowsTheCapture) {

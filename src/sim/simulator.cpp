@@ -182,6 +182,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // none has come): the mean encounter frequency since then tells a boat the waves no longer
   // pass (WaveLocked below).
   double t_ref = std::numeric_limits<double>::quiet_NaN(), psi_ref = t_ref;
+  double longest = 0.0;  // the longest completed encounter period, s
   std::vector<Window> periods;
   Window cur;
   cur.t0 = s.t;
@@ -245,6 +246,20 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       if (std::abs(phi) > m.foils[i].stop_angle - margin) return true;
     }
     return false;
+  };
+
+  // Waves that stopped passing the boat (the reasoning is at the check after the loop): from the
+  // encounter phase gained since the last period boundary (t_ref, psi_ref), the mean encounter
+  // frequency we; no period for 2x the longest one (and two wave periods) with |we| <= 2 % of
+  // omega is surf-riding, with we < -2 % of omega overtaking.
+  enum class Lock { kNone, kRiding, kOvertaking };
+  const bool towed_run = std::isfinite(m.switches.tow_speed);
+  auto lock_now = [&]() {
+    if (!waves || !std::isfinite(t_ref) || !(s.t > t_ref)) return Lock::kNone;
+    const double since = s.t - t_ref;
+    if (!(since > 2.0 * longest && since > 2.0 * sum.wave_period)) return Lock::kNone;
+    const double we = (phase(s) - psi_ref) / since;
+    return std::abs(we) <= 0.02 * om ? Lock::kRiding : we < -0.02 * om ? Lock::kOvertaking : Lock::kNone;
   };
 
   for (long step = 0; step < max_steps; ++step) {
@@ -320,6 +335,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
       cur.add(prev, cs, frac0, f);
       cur.t1 = prev.t + f * (cs.t - prev.t);
       periods.push_back(cur);
+      longest = std::max(longest, cur.length());
       cur = Window{};
       cur.t0 = periods.back().t1;
       frac0 = f;
@@ -387,6 +403,16 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (opt.stop_when_steady && steady_index >= 0 &&
         static_cast<int>(periods.size()) - steady_index >= window_periods)
       break;
+    // A forecast of a free boat stops once it has been surf-riding or overtaking the waves for ten
+    // wave periods: it would only run on to the end of the duration and fail there (0.45 m / 4 m
+    // following: 9,000 steps of a 360 s run to say what was clear ~25 s after the capture). The
+    // ten periods keep a boat passing through the celerity, or slowed there by its start-up,
+    // from being called locked. `simulate` (a run to the end) keeps the whole time history asked
+    // for, and a towed run (speed imposed, so no capture to wait for) keeps the end-of-run check:
+    // towed at 98 % of the celerity its encounter periods last ~200 s, which the "too short"
+    // refusal below names. The check after the loop names the lock.
+    if (opt.stop_when_steady && !towed_run && s.t - t_ref > 10.0 * sum.wave_period && lock_now() != Lock::kNone)
+      break;
   }
   sum.simulated_time = s.t - initial.t;
   if (final_state) *final_state = s;
@@ -403,15 +429,13 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // or w_e < -2 % of omega (overtaking: the phase runs backward, which the period bookkeeping
   // does not follow); or no period for ten wave periods and 3x the longest one at all. A boat slipping slowly through long
   // encounter periods still gets its average.
-  double longest = 0.0;  // the longest completed encounter period, s
-  for (const Window& p : periods) longest = std::max(longest, p.length());
   if (waves && std::isfinite(t_ref) && s.t > t_ref) {
     const double since = s.t - t_ref;
     const double we = (phase(s) - psi_ref) / since;
     const double c = om / k, v = (om - we) / k;  // both along the waves' direction of travel
     const bool towed = std::isfinite(m.switches.tow_speed);
-    const bool stalled = since > 2.0 * longest && since > 2.0 * sum.wave_period;
-    const bool riding = stalled && std::abs(we) <= 0.02 * om, overtaking = stalled && we < -0.02 * om;
+    const Lock lock = lock_now();
+    const bool riding = lock == Lock::kRiding, overtaking = lock == Lock::kOvertaking;
     if (riding || overtaking || (since > 10.0 * sum.wave_period && since > 3.0 * longest)) {
       char b[480];
       if (overtaking)

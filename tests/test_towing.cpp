@@ -242,3 +242,25 @@ TEST(Towing, AddedResistanceInShortWavesStaysBelowTheReflectionLimit) {
     EXPECT_LT(r.summary.hull_added_waves_mean, 2.0 * limit) << "limit " << limit << " N";
   }
 }
+
+// Reference: the towed run at a small step (0.0125 s). The carriage is a speed spring decaying at
+// 30 /s, beyond RK4's stability limit (2.79 / step) for steps above 0.093 s: before session 22,
+// --dt 0.1 ran "steady" with the carriage at 0.704 m/s instead of the set 0.6 and a hull
+// resistance of -30 N, and 0.2 s diverged. The simulator now splits such steps for the carriage.
+// Measured: 0.60030 m/s, 36.400 / 31.989 N at 0.0125 s; 36.401 / 31.983 N at 0.1 s; 36.402 /
+// 31.964 N at 0.2 s (the foils still at the coarse step). 0.5 %: the forecast's time-step budget.
+TEST(Towing, TheCarriageStaysStableAtTheLongestAllowedSteps) {
+  wavecat::CaseSpec cs = towed_case(0.25, 0.6);
+  wavecat::load_parameter_file(wavecat::default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.run.duration = 120.0;
+  cs.run.dt = 0.0125;
+  const wavecat::Summary ref = wavecat::forecast(cs).summary;
+  for (const double dt : {0.1, wavecat::kMaxTimeStep}) {
+    cs.run.dt = dt;
+    const wavecat::Summary s = wavecat::forecast(cs).summary;
+    SCOPED_TRACE("dt = " + std::to_string(dt));
+    EXPECT_NEAR(s.velocity_mean, 0.6, 0.005 * 0.6);
+    EXPECT_NEAR(s.thrust_total_mean, ref.thrust_total_mean, 0.005 * ref.thrust_total_mean);
+    EXPECT_NEAR(s.hull_resistance_mean, ref.hull_resistance_mean, 0.005 * ref.hull_resistance_mean);
+  }
+}

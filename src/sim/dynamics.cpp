@@ -373,10 +373,10 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
     f[o + 2] = fft;
     if (out) out->phi[i] = phi;
   }
-  // Towing carriage: F = -K (u - U_tow); K/M = 30 /s keeps RK4 stable up to dt = 0.09 s.
+  // Towing carriage: F = -K (u - U_tow), rate K/M = kCarriageRate (dynamics.hpp).
   double tow_force = 0.0;
   if (std::isfinite(m.switches.tow_speed)) {
-    const double K = 30.0 * (m.hull_mass + m.hull_surge_added_mass);
+    const double K = kCarriageRate * (m.hull_mass + m.hull_surge_added_mass);
     tow_force = -K * (u - m.switches.tow_speed);
     fh[0] += tow_force;
   }

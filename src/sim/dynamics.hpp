@@ -7,6 +7,14 @@
 
 namespace wavecat {
 
+/// The towing carriage of towed runs (Switches::tow_speed): a speed spring on the hull's surge,
+/// F = -K (u - U_tow) with K = kCarriageRate x (hull mass + surge added mass), 1/s. Stiff enough
+/// that the boat lags the set speed by < 1 mm/s at the paper's speeds; its decay rate is a real
+/// eigenvalue of -30 /s, which RK4 integrates stably only for rate x step < 2.79, so the
+/// simulator splits steps longer than kCarriageRateStep / kCarriageRate (sim/simulator.cpp).
+constexpr double kCarriageRate = 30.0;
+constexpr double kCarriageRateStep = 2.0;
+
 /// Wave ramp factor at time t (0 at t = 0, 1 after model.ramp_time, C1-smooth in between).
 double wave_ramp(const Model& m, double t);
 

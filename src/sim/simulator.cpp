@@ -220,8 +220,18 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // from rest at 0.05 s diverged within 0.3 s (RK4's stability limit on the real axis is 2.8),
   // at 0.01 s it sailed at 0.77 m/s. With the shipped hinges (rate ~2 /s) this is one substep.
   const double hinge_rate = std::max(m.foils[0].hinge_rate, m.foils[1].hinge_rate);
-  const int nsub_free = std::clamp(static_cast<int>(std::ceil(dt * hinge_rate / kStopOmegaStep - 1e-9)),
-                                   1, kMaxStopSubsteps);
+  // A towed run's carriage (rate kCarriageRate, 30 /s) splits steps longer than 2 / rate (0.067 s)
+  // as well: at --dt 0.1 the unsplit run drifted unstable and reported a carriage speed 17 % off
+  // the set 0.6 m/s with a negative hull resistance, at 0.2 s it diverged (session 22). Its
+  // threshold is stability (RK4's 2.79 on the real axis), not the hinge's accuracy bound, so the
+  // default 0.04 s step (rate x step = 1.2) stays one step.
+  const int nsub_carriage =
+      std::isfinite(m.switches.tow_speed)
+          ? static_cast<int>(std::ceil(dt * kCarriageRate / kCarriageRateStep - 1e-9))
+          : 1;
+  const int nsub_free =
+      std::clamp(std::max(static_cast<int>(std::ceil(dt * hinge_rate / kStopOmegaStep - 1e-9)), nsub_carriage), 1,
+                 kMaxStopSubsteps);
   const int nsub_stop = std::max(
       nsub_free, std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9))));
   // One RK4 step of length h from s (w.a1, w.r1 hold the derivative at s).

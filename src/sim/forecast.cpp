@@ -27,14 +27,29 @@ ForecastResult forecast(const CaseSpec& spec) {
     coarse.observer = nullptr;
     State mid;
     TandemWake wake;  // the bow foils' wake, when that variant is on, carried into the fine phase
-    const Summary a = run(m, rest_state(m), coarse, &mid, &wake);
-    RunOptions fine = spec.run;
-    fine.duration = spec.run.duration - a.simulated_time;  // >= reserve
-    r.summary = run(m, mid, fine, nullptr, &wake);
-    r.summary.steps += a.steps;
-    r.summary.rhs_evaluations += a.rhs_evaluations;
-    r.summary.simulated_time += a.simulated_time;
-    r.summary.constraint_residual_max = std::max(r.summary.constraint_residual_max, a.constraint_residual_max);
+    // The start-up is a shortcut, not part of the answer: when its coarser step diverges (a stiff
+    // hull, e.g. hull.mass = 50 kg with coef.hull_radiation_damping = 20, diverged at every --dt
+    // from 0.025 to 0.1 s at the same time, since they all start up at 0.08 s, while 0.01 s sails;
+    // session-22 probe), the forecast runs from rest at the requested step instead, so a smaller
+    // --dt is the remedy the divergence message suggests it is.
+    bool started = false;
+    Summary a;
+    try {
+      a = run(m, rest_state(m), coarse, &mid, &wake);
+      started = true;
+    } catch (const SimulationDiverged&) {
+    }
+    if (started) {
+      RunOptions fine = spec.run;
+      fine.duration = spec.run.duration - a.simulated_time;  // >= reserve
+      r.summary = run(m, mid, fine, nullptr, &wake);
+      r.summary.steps += a.steps;
+      r.summary.rhs_evaluations += a.rhs_evaluations;
+      r.summary.simulated_time += a.simulated_time;
+      r.summary.constraint_residual_max = std::max(r.summary.constraint_residual_max, a.constraint_residual_max);
+    } else {
+      r.summary = run(m, rest_state(m), spec.run);
+    }
   } else {
     r.summary = run(m, rest_state(m), spec.run);
   }

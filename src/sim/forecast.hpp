@@ -14,7 +14,7 @@ namespace wavecat {
 /// step that costs 2x as much per simulated second, so a start-up that ends nearer the periodic
 /// state is cheaper overall: over the 1,000-case benchmark sweep 1 % takes 10,200 right-hand
 /// sides a case against 10,470 with 2 % (fine phase 4,390 against 5,310) at the same agreement
-/// with 0.0125 s (119 / 48 cases more than 0.5 / 2.5 % off against 118 / 49); 0.5 % costs more
+/// with the forecasts at 0.0125 s (98 / 25 cases more than 0.5 / 2.5 % off against 101 / 27); 0.5 % costs more
 /// than it saves in the fine phase (session 22, measured at 0.025 s: 12,810 against 12,430).
 constexpr double kStartupSteadyTolerance = 0.01;
 
@@ -32,7 +32,8 @@ struct CaseSpec {
   /// decides which one a run reaches, so the start-up is checked against the run from rest at the
   /// requested step: on all 16 paper cells (tests/test_warm_start.cpp: 15 within 0.5 %, the
   /// 16th, the creeping 0.15 m / 8 m, at 0.7 %) and, against runs at 0.0125 s, on a 1,000-case
-  /// design sweep (RunOptions::dt). docs/development-log.md, Speed.
+  /// design sweep (RunOptions::dt). docs/development-log.md, Speed. A start-up that diverges (its
+  /// step is coarser than the requested one) is dropped for a run from rest at run.dt.
   /// Off: one run from rest at run.dt.
   bool warm_start = true;
 };

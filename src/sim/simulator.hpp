@@ -41,11 +41,13 @@ struct RunOptions {
   /// Fixed time step, s. 0.04 s (~40-70 steps per encounter period; 0.025 s in sessions 10-21,
   /// 0.05 s before): the forecast's V_C on the paper's 16 cells is within 0.5 % of the one at
   /// half the step, the convergence budget of the simulator issue, in all 16 (worst 0.32 %,
-  /// 0.20 m / 6 m; tests/test_dynamics.cpp ForecastConvergence) and within 0.37 % of 0.0125 s.
-  /// Over the 1,000-case benchmark sweep it leaves 119 cases more than 0.5 % and 48 more than
-  /// 2.5 % from the 0.0125 s answer (0.025 s: 108 and 48; 36 and 13 against 32 and 11 of the
-  /// 280 inside the calibrated sea states), most of them boats creeping or drifting backward at
-  /// ~0.05 m/s, for 22 % fewer right-hand sides (session 22). 0.05 s: 150 and 58 (49 and 17).
+  /// 0.20 m / 6 m; tests/test_dynamics.cpp ForecastConvergence); against the forecast at
+  /// 0.0125 s 15 are within 0.24 % and the creeping 0.15 m / 8 m is 0.63 % low. Over the
+  /// 1,000-case benchmark sweep, against the forecasts at 0.0125 s (relative to max(|V|, 0.05
+  /// m/s)), it leaves 98 cases more than 0.5 % and 25 more than 2.5 % off (0.025 s: 85 and 28;
+  /// 35 and 14 against 25 and 13 of the 280 inside the calibrated sea states), most of them boats
+  /// creeping or drifting backward at ~0.05 m/s, for 22 % fewer right-hand sides (session 22).
+  /// 0.05 s: 126 and 36 (45 and 17).
   /// The step decides which periodic state a run settles on when it is too coarse: with the
   /// session-10 model 0.05 s missed the budget in 6 of the 16 cells (0.15 m / 8 m by 5.1 %).
   /// docs/development-log.md, Speed.

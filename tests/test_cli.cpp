@@ -1154,3 +1154,19 @@ TEST(Cli, AnInterruptedValidationSaysHowFarItGot) {
   EXPECT_EQ(read_file(out), "");
   fs::remove_all(d);
 }
+
+// A run whose step does not resolve its motion says so (session-22 probe: a 5 m stern foil at
+// --dt 0.2 reports a steady 0.82 m/s with T_S 67 N against R_hull 48 N; 0.01 s: 44 N, balanced):
+// a note in the table, a warning on stderr with --json (whose keys stay a sweep row's).
+TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
+  const std::string args = "forecast --no-band --wave-height 0.25 --wavelength 8 --set foil2.span=5 --dt 0.2";
+  const Result t = wavecat(args);
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.out.find("note: the period means do not balance"), std::string::npos) << t.out;
+  const Result j = wavecat(args + " --json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_NE(j.err.find("wavecat: warning: the period means do not balance"), std::string::npos) << j.err;
+  EXPECT_TRUE(nlohmann::json::accept(j.out)) << j.out;
+  const Result ok = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8");
+  EXPECT_EQ(ok.out.find("do not balance"), std::string::npos) << ok.out;
+}

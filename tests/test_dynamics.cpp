@@ -600,3 +600,48 @@ TEST(RunToTheEnd, ReportsTheLastPeriodsNotTheMeanSinceTheFirstSteadyCheck) {
 
 }  // namespace
 }  // namespace wavecat
+
+// Over whole periods of a steady self-propelled state the boat gains no momentum, so the mean
+// foil thrust equals the mean hull resistance (at 0.01 s: 10.14 against 10.15 N in the case
+// below). The period means were sampled once a step, so a foil slamming its stop, which the
+// simulator resolves in substeps, was missed by the means: at the default step the thrust came
+// out 15 % above the resistance (11.67 against 10.13 N, session-22 probe). The means now
+// integrate over the substeps: 10.32 against 10.06 N (2.6 %). Case: 0.20 m / 7 m with the bow
+// foil at 1.1 m, whose stern pair swings to -37 deg past its 35 deg stops. 5 %: above the
+// sampling error of the smooth parts, below the 15 % of once-a-step sampling.
+TEST(PeriodMeans, IntegrateOverStopSubstepsSoThrustBalancesResistance) {
+  CaseSpec cs = default_case(0.20, 7.0);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.vessel.foil[0].x = 1.1;
+  const Summary s = forecast(cs).summary;
+  ASSERT_TRUE(s.steady);
+  ASSERT_GT(s.stop_substepped_steps, 0);
+  ASSERT_LT(s.foil_angle_min[1], -cs.vessel.foil[1].stop_angle);  // in contact (the test's premise)
+  std::cout << "[measured] T_S " << s.thrust_total_mean << " N, R_hull " << s.hull_resistance_mean << " N\n";
+  EXPECT_NEAR(s.thrust_total_mean, s.hull_resistance_mean, 0.05 * s.hull_resistance_mean);
+  EXPECT_TRUE(force_balance_note(s, false).empty());
+}
+
+// The warning of force_balance_note: named means and a remedy when the means of a steady free
+// run are more than 10 % apart; nothing when they balance, when the run is towed (the carriage
+// takes the difference) or not steady, or in still water.
+TEST(PeriodMeans, AnUnbalancedSteadyRunIsFlagged) {
+  Summary s;
+  s.steady = true;
+  s.wave_period = 2.26;
+  s.thrust_total_mean = 67.26;
+  s.hull_resistance_mean = 47.69;
+  const std::string note = force_balance_note(s, false);
+  EXPECT_NE(note.find("T_S 67.26 N against hull resistance R_hull 47.69 N"), std::string::npos) << note;
+  EXPECT_NE(note.find("smaller --dt"), std::string::npos) << note;
+  EXPECT_TRUE(force_balance_note(s, true).empty());
+  Summary balanced = s;
+  balanced.hull_resistance_mean = 64.0;  // 4.9 % apart
+  EXPECT_TRUE(force_balance_note(balanced, false).empty());
+  Summary unsteady = s;
+  unsteady.steady = false;
+  EXPECT_TRUE(force_balance_note(unsteady, false).empty());
+  Summary still = s;
+  still.wave_period = std::nan("");
+  EXPECT_TRUE(force_balance_note(still, false).empty());
+}

@@ -171,6 +171,8 @@ void print_table(const CaseSpec& cs, const ForecastResult& r, const char* comman
                 << num(f.stop_angle * kDeg, 3) << " deg stops (soft stops, "
                 << num(f.stop_stiffness, 4) << " N m/rad)\n";
   }
+  const std::string bal = force_balance_note(s, towed);
+  if (!bal.empty()) std::cout << "  note: " << bal << "\n";
 }
 
 /// The table's sign conventions, printed last (after the band and the calibration-range line).
@@ -244,6 +246,9 @@ int cmd_forecast(const CaseOptions& o) {
     add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
+    // The JSON keys stay those of every sweep row; the warning goes where a person sees it.
+    const std::string bal = force_balance_note(r.summary, towed);
+    if (!bal.empty()) std::cerr << "wavecat: warning: " << bal << "\n";
   } else {
     print_table(cs, r);
     if (vstd) std::cout << "  V_C +- 1 sigma (coefficient covariance): +- " << num(*vstd, 3) << " m/s\n";

@@ -364,6 +364,9 @@ CaseOutcome run_case(const SweepSpec& spec, const SweepCase& c) {
     o.message = "unknown error";
   }
   if (o.status != CaseStatus::Ok) o.result = ForecastResult{};
+  // An ok row whose means do not balance says so in its message (forecast prints it as a note).
+  if (o.status == CaseStatus::Ok)
+    o.message = force_balance_note(o.result.summary, std::isfinite(spec.base.build.switches.tow_speed));
   // The band, on this worker's thread (one thread: the sweep's workers are the parallelism). A
   // perturbed run that fails leaves the column empty, as `forecast` prints no band then.
   if (o.status == CaseStatus::Ok && spec.band) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 
 namespace wavecat {
@@ -56,6 +58,20 @@ ForecastResult forecast(const CaseSpec& spec) {
   r.wall_time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+std::string force_balance_note(const Summary& s, bool towed) {
+  if (towed || !s.steady || !std::isfinite(s.wave_period)) return "";
+  const double T = s.thrust_total_mean, R = s.hull_resistance_mean;
+  const double rel = std::abs(T - R) / std::max({std::abs(T), std::abs(R), 1.0});
+  if (!(rel > kForceBalanceTolerance)) return "";
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "the period means do not balance: thrust T_S %.2f N against hull resistance R_hull %.2f N "
+                "(%.0f %% apart; a steady boat's agree within a few per cent): the time step does not "
+                "resolve this case's motion; check it with a smaller --dt",
+                T, R, 100.0 * rel);
+  return b;
 }
 
 std::vector<std::pair<std::string, double>> result_fields(const ForecastResult& r) {

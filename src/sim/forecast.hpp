@@ -48,6 +48,19 @@ struct ForecastResult {
 /// SimulationDiverged, runtime_error.
 ForecastResult forecast(const CaseSpec& spec);
 
+/// A warning when a steady, self-propelled run's period means do not balance: over whole periods
+/// of a periodic state the boat's momentum does not change, so the mean foil thrust T_S equals
+/// the mean hull resistance R_hull (0.25 m / 8 m: 37.65 against 37.61 N). Apart by more than
+/// kForceBalanceTolerance, the step has not resolved the motion (a foil slamming its stops,
+/// a very large foil, a step of 0.1-0.2 s in short waves: 58 against 23 N at --dt 0.2 where
+/// 0.01 s gives 16 N; session-22 probe), and the numbers are not to be trusted as they stand.
+/// "" when they balance, the run is towed (the carriage takes the difference), not steady, or in
+/// still water. One line, naming both means and a remedy.
+std::string force_balance_note(const Summary& s, bool towed);
+/// Over the 1,000-case benchmark sweep at the default step, the steady cases' |T_S - R_hull| /
+/// max(T_S, R_hull, 1 N) has median 0.12 %, 99th percentile 3.2 %, maximum 5.7 % (session 22).
+constexpr double kForceBalanceTolerance = 0.10;
+
 /// The result keys of `forecast --json`, in order, with their values (SI / degrees as named).
 /// `steady` is 1/0 and time_to_steady_s is NaN when not steady; callers format.
 std::vector<std::pair<std::string, double>> result_fields(const ForecastResult& r);

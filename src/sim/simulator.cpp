@@ -272,6 +272,16 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     return std::abs(we) <= 0.02 * om ? Lock::kRiding : we < -0.02 * om ? Lock::kOvertaking : Lock::kNone;
   };
 
+  // The states and outputs at the inner substep boundaries of the current step (the derivative
+  // there is computed anyway): the period means and extrema integrate over them, so a stop
+  // contact resolved in substeps is also resolved in the means. Sampled once a step, the mean
+  // thrust of a boat slamming a stop was 15 % above its hull resistance at the default step
+  // (0.20 m / 7 m, bow foil at 1.1 m: 11.67 against 10.13 N; 10.14 against 10.15 at 0.01 s) and
+  // 50 % at --dt 0.1 (0.25 m / 4 m; session-22 probe).
+  std::array<State, kMaxStopSubsteps> sub_state;
+  std::array<Outputs, kMaxStopSubsteps> sub_out;
+  int n_sub = 0;
+
   for (long step = 0; step < max_steps; ++step) {
     // ---- RK4 (a1 already holds the derivative at s). Near a hinge stop the step is split into
     // substeps of at most kStopSubstep: the stop's contact stiffness (~10 rad/s against the
@@ -284,8 +294,12 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     double res = 0.0;
     auto advance = [&](int nsub) {
       const double h = dt / nsub;
+      n_sub = 0;
       for (int k = 0; k < nsub; ++k) {
-        if (k > 0) rhs(s, w.a1, w.r1, nullptr);
+        if (k > 0) {
+          rhs(s, w.a1, w.r1, &sub_out[n_sub]);
+          sub_state[n_sub++] = s;
+        }
         rk4(s, h);
         s.t = (k + 1 == nsub) ? initial.t + (step + 1) * dt  // no accumulated round-off in time
                               : s_start.t + (k + 1) * h;
@@ -336,31 +350,36 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     }
     if (opt.observer) opt.observer(s, out);
 
-    // ---- period bookkeeping (split the step at encounter-period boundaries)
-    const Sample cs = sample_of(s, out);
-    const double psi = phase(s);
-    double frac0 = 0.0;
-    while (psi >= next_boundary && psi > psi_prev) {
-      const double f = (next_boundary - psi_prev) / (psi - psi_prev);
-      cur.add(prev, cs, frac0, f);
-      cur.t1 = prev.t + f * (cs.t - prev.t);
-      periods.push_back(cur);
-      longest = std::max(longest, cur.length());
-      cur = Window{};
-      cur.t0 = periods.back().t1;
-      frac0 = f;
-      t_ref = cur.t0;
-      psi_ref = next_boundary;
-      next_boundary += two_pi;
-    }
-    if (std::isnan(t_ref) && s.t >= std::max(initial.t, ramp_end)) {
-      t_ref = s.t;
-      psi_ref = psi;
-    }
-    cur.add(prev, cs, frac0, 1.0);
-    track_extrema(cur, s, out);
-    prev = cs;
-    psi_prev = psi;
+    // ---- period bookkeeping (split the step at encounter-period boundaries), over the step's
+    // substep boundaries and its end
+    auto book = [&](const State& st, const Outputs& o) {
+      const Sample cs = sample_of(st, o);
+      const double psi = phase(st);
+      double frac0 = 0.0;
+      while (psi >= next_boundary && psi > psi_prev) {
+        const double f = (next_boundary - psi_prev) / (psi - psi_prev);
+        cur.add(prev, cs, frac0, f);
+        cur.t1 = prev.t + f * (cs.t - prev.t);
+        periods.push_back(cur);
+        longest = std::max(longest, cur.length());
+        cur = Window{};
+        cur.t0 = periods.back().t1;
+        frac0 = f;
+        t_ref = cur.t0;
+        psi_ref = next_boundary;
+        next_boundary += two_pi;
+      }
+      if (std::isnan(t_ref) && st.t >= std::max(initial.t, ramp_end)) {
+        t_ref = st.t;
+        psi_ref = psi;
+      }
+      cur.add(prev, cs, frac0, 1.0);
+      track_extrema(cur, st, o);
+      prev = cs;
+      psi_prev = psi;
+    };
+    for (int k = 0; k < n_sub; ++k) book(sub_state[k], sub_out[k]);
+    book(s, out);
 
     // ---- steady-state detection on completed periods after the wave ramp. The speed is
     // compared over blocks of four encounter periods: the foils' response has period-2 and

@@ -1155,11 +1155,13 @@ TEST(Cli, AnInterruptedValidationSaysHowFarItGot) {
   fs::remove_all(d);
 }
 
-// A run whose step does not resolve its motion says so (session-22 probe: a 5 m stern foil at
-// --dt 0.2 reports a steady 0.82 m/s with T_S 67 N against R_hull 48 N; 0.01 s: 44 N, balanced):
-// a note in the table, a warning on stderr with --json (whose keys stay a sweep row's).
+// A run whose step does not resolve its motion says so (session-22 probe: ten times the viscous
+// heave damping with the Wagner/Jones lift at --dt 0.1 reports a steady 0.102 m/s with T_S 15.3 N
+// against R_hull 12.8 N; 0.01 s: 12.7 against 12.5 N): a note in the table, a warning on stderr
+// with --json (whose keys stay a sweep row's). Nothing at the default step (11.8 against 12.6 N).
 TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
-  const std::string args = "forecast --no-band --wave-height 0.25 --wavelength 8 --set foil2.span=5 --dt 0.2";
+  const std::string args = "forecast --no-band --wave-height 0.25 --wavelength 8 --set coef.hull_viscous_heave=10 "
+                           "--set coef.foil_unsteady=1 --dt 0.1";
   const Result t = wavecat(args);
   ASSERT_EQ(t.status, 0) << t.err;
   EXPECT_NE(t.out.find("note: the period means do not balance"), std::string::npos) << t.out;
@@ -1167,6 +1169,14 @@ TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
   ASSERT_EQ(j.status, 0) << j.err;
   EXPECT_NE(j.err.find("wavecat: warning: the period means do not balance"), std::string::npos) << j.err;
   EXPECT_TRUE(nlohmann::json::accept(j.out)) << j.out;
+  EXPECT_NE(j.err.find("% apart; in a resolved steady run"), std::string::npos) << j.err;
+  // simulate --json warns as well (its table shares forecast's notes; review).
+  const std::string csv = (std::filesystem::temp_directory_path() / "wavecat_unbalanced_sim.csv").string();
+  const Result sj = wavecat("simulate --json --duration 200 --wave-height 0.25 --wavelength 8 "
+                            "--set coef.hull_viscous_heave=10 --set coef.foil_unsteady=1 --dt 0.1 --out " + quote(csv));
+  std::filesystem::remove(csv);
+  ASSERT_EQ(sj.status, 0) << sj.err;
+  EXPECT_NE(sj.err.find("wavecat: warning: the period means do not balance"), std::string::npos) << sj.err;
   const Result ok = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8");
   EXPECT_EQ(ok.out.find("do not balance"), std::string::npos) << ok.out;
 }

@@ -645,3 +645,29 @@ TEST(PeriodMeans, AnUnbalancedSteadyRunIsFlagged) {
   still.wave_period = std::nan("");
   EXPECT_TRUE(force_balance_note(still, false).empty());
 }
+
+// The hull's own fast rates split steps as a stiff hinge's do (Model::hull_rate). Heavy radiation
+// damping (coef.hull_radiation_damping = 20, in range) decays the heave at ~23 /s; at --dt 0.2
+// the run used to end on a wrong state without an error (0.907 against 0.411 m/s at 0.01 s, thrust
+// 567 against 22 N; session-22 probe). Reference: the same case at 0.01 s (0.4112 m/s, measured
+// in session 22; 0.4114 at 0.2 s with the split). The shipped hull (6.1 /s) splits no step at
+// the default step or the 0.08 s start-up, so the shipped forecasts are unchanged.
+TEST(ForecastStiffHull, HeavyRadiationDampingRunsAtTheLongestStepAndMatchesASmallStep) {
+  CaseSpec cs = default_case(0.25, 8.0);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  const Model shipped = build_model(cs.vessel, cs.coef, cs.wave, cs.build);
+  EXPECT_LT(0.08 * shipped.hull_rate, 1.0);
+  EXPECT_GT(shipped.hull_rate, shipped.heave_natural_omega - 1e-12);
+  cs.coef.hull_radiation_damping = 20.0;
+  auto v = [&](double dt) {
+    CaseSpec c = cs;
+    c.run.dt = dt;
+    const Summary s = forecast(c).summary;
+    EXPECT_TRUE(s.steady) << dt;
+    return s.velocity_mean;
+  };
+  const double coarse = v(kMaxTimeStep), fine = v(0.01);
+  std::cout << "[measured] radiation damping x20: V_C " << coarse << " m/s (dt 0.2 s), " << fine << " m/s (0.01 s)\n";
+  EXPECT_GT(fine, 0.3);
+  EXPECT_LT(std::abs(coarse - fine) / fine, 0.005);
+}

@@ -60,17 +60,19 @@ TEST(WarmStart, NeedsFewerRightHandSideEvaluationsThanARunFromRest) {
   EXPECT_LT(warm, cold);
 }
 
-// The start-up's coarser step must not make a case fail that the requested step can run. A light,
-// heavily damped hull (hull.mass = 50 kg with coef.hull_radiation_damping = 20, both in range)
-// diverges at the 0.08 s start-up step; before session 22 the forecast failed at every --dt from
-// 0.025 to 0.1 s at the same time (all start up at 0.08 s), so a smaller --dt did not help until
-// 0.01 s. Now the forecast runs from rest at the requested step when the start-up diverges.
-// Reference: the same case at 0.01 s (0.1024 m/s, measured in session 22; 0.1018 at 0.04 s); 2 %
-// separates "the same state" from another one, as above.
+// The start-up's coarser step must not make a case fail that the requested step can run. Before
+// session 22 a forecast whose 0.08 s start-up diverged failed at every --dt from 0.025 to 0.1 s
+// at the same time (all start up at 0.08 s), so a smaller --dt did not help until the start-up
+// step itself was small enough. Now the forecast runs from rest at the requested step when the
+// start-up diverges. Case: a light hull with a 2 m beam (hull.mass = 50 kg, hull.beam = 2 m, both
+// in range), whose start-up diverges at 0.08 s (foil through its stop) while 0.025 s runs; it is
+// pushed backward by its huge added resistance. Reference: the same case at 0.01 s (-0.3834 m/s,
+// measured in session 22; -0.3788 at 0.025 s); 2 % separates "the same state" from another one.
 TEST(WarmStart, ADivergingStartUpFallsBackToARunFromRestAtTheRequestedStep) {
   wavecat::CaseSpec cs = grid_case(0.25, 8.0);
   cs.vessel.hull.mass = 50.0;
-  cs.coef.hull_radiation_damping = 20.0;
+  cs.vessel.hull.beam = 2.0;
+  cs.run.dt = 0.025;
   {
     // The start-up alone (its step and criterion, as forecast() runs it) diverges.
     const wavecat::Model m = wavecat::build_model(cs.vessel, cs.coef, cs.wave, cs.build);
@@ -82,8 +84,8 @@ TEST(WarmStart, ADivergingStartUpFallsBackToARunFromRestAtTheRequestedStep) {
   const wavecat::Summary s = wavecat::forecast(cs).summary;
   cs.run.dt = 0.01;
   const wavecat::Summary fine = wavecat::forecast(cs).summary;
-  std::cout << "[measured] light damped hull: V_C " << s.velocity_mean << " m/s (default step), "
+  std::cout << "[measured] light wide hull: V_C " << s.velocity_mean << " m/s (0.025 s), "
             << fine.velocity_mean << " m/s (0.01 s)\n";
-  EXPECT_GT(fine.velocity_mean, 0.05);
-  EXPECT_NEAR(s.velocity_mean, fine.velocity_mean, 0.02 * fine.velocity_mean);
+  EXPECT_LT(fine.velocity_mean, -0.1);
+  EXPECT_NEAR(s.velocity_mean, fine.velocity_mean, 0.02 * std::abs(fine.velocity_mean));
 }

@@ -230,6 +230,13 @@ void add_towed_json(nlohmann::ordered_json& j, const CaseSpec& cs, const Forecas
   j["net_force_N"] = r.summary.thrust_total_mean - r.summary.hull_resistance_mean;
 }
 
+/// With --json the keys stay those of every sweep row, so force_balance_note's warning (the table
+/// prints it as a note) goes to stderr, where a person sees it.
+void warn_if_unbalanced(const ForecastResult& r, bool towed) {
+  const std::string bal = force_balance_note(r.summary, towed);
+  if (!bal.empty()) std::cerr << "wavecat: warning: " << bal << "\n";
+}
+
 int cmd_forecast(const CaseOptions& o) {
   CaseSpec cs = make_case(o, kForecastDuration);
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed [envelope] fails first
@@ -246,9 +253,7 @@ int cmd_forecast(const CaseOptions& o) {
     add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
-    // The JSON keys stay those of every sweep row; the warning goes where a person sees it.
-    const std::string bal = force_balance_note(r.summary, towed);
-    if (!bal.empty()) std::cerr << "wavecat: warning: " << bal << "\n";
+    warn_if_unbalanced(r, towed);
   } else {
     print_table(cs, r);
     if (vstd) std::cout << "  V_C +- 1 sigma (coefficient covariance): +- " << num(*vstd, 3) << " m/s\n";
@@ -348,6 +353,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
     add_towed_json(j, cs, r);
     add_range_json(j, range);
     std::cout << j.dump(2) << "\n";
+    warn_if_unbalanced(r, is_towed(cs));
   } else {
     print_table(cs, r, "simulate");
     print_range(range);

@@ -266,7 +266,8 @@ int cmd_sweep(const SweepOptions& o) {
       if (cl.size() < tag.size() || cl.compare(cl.size() - tag.size(), tag.size(), tag) != 0)
         throw std::runtime_error("--resume: " + o.out + ": written by a sweep with other settings (its fingerprint differs: "
                                  "--duration, --dt, --depth, --wave-theory, --set, --band, vessel or coefficient values, "
-                                 "the coefficients' calibration envelope or the value lists); remove the file or drop --resume");
+                                 "the coefficients' calibration envelope, the value lists, or a wavecat version that computes them "
+                                 "differently); remove the file or drop --resume");
       done = completed_cases(spec, cases, existing, o.out);
     }
   }

@@ -583,6 +583,14 @@ std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome
   return row;
 }
 
+/// Bumped when the same options give other numbers than before (a change of the numerics, not of
+/// an input the fingerprint already holds), so a sweep written before is refused by --resume
+/// instead of being continued with rows that do not match its first ones. "22": session 22's
+/// 1 % start-up criterion, period means over substeps, the hull-rate and carriage splits and the
+/// force-balance message of ok rows (a resumed session-21 file mixed rows 0.7 % apart; review).
+/// Up to session 21 there was no token: those files are refused as well.
+constexpr const char* kSweepResultsVersion = "22";
+
 std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase>& cases) {
   std::uint64_t h = 1469598103934665603ull;
   auto add = [&](std::string_view s) {
@@ -595,6 +603,7 @@ std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase
   };
   auto num = [&](double x) { add(fingerprint_value(x)); };
   add(csv_header(spec));
+  add(std::string("results ") + kSweepResultsVersion);
   add(spec.band ? "band" : "no band");  // rows with and without velocity_std_mps do not mix
   const CaseSpec& b = spec.base;
   for (const auto& p : parameter_table()) {

@@ -79,7 +79,7 @@ const char* status_name(CaseStatus s);  ///< "ok", "diverged", "invalid"
 
 struct CaseOutcome {
   CaseStatus status = CaseStatus::Ok;
-  std::string message;   ///< one line; empty when ok
+  std::string message;   ///< one line: the reason when not ok; when ok, empty or force_balance_note's warning
   ForecastResult result; ///< meaningful only when ok
   double velocity_std = std::nan("");  ///< +-1 sigma of V_C, m/s (SweepSpec::band; NaN: none)
 };

@@ -29,17 +29,21 @@ ForecastResult forecast(const CaseSpec& spec) {
     coarse.observer = nullptr;
     State mid;
     TandemWake wake;  // the bow foils' wake, when that variant is on, carried into the fine phase
-    // The start-up is a shortcut, not part of the answer: when its coarser step diverges (a stiff
-    // hull, e.g. hull.mass = 50 kg with coef.hull_radiation_damping = 20, diverged at every --dt
-    // from 0.025 to 0.1 s at the same time, since they all start up at 0.08 s, while 0.01 s sails;
+    // The start-up is a shortcut, not part of the answer: when its coarser step diverges (a light
+    // wide hull, hull.mass = 50 kg with hull.beam = 2 m, diverged at every --dt from 0.025 to
+    // 0.08 s at the same time, since they all start up at 0.08 s, while 0.025 s runs from rest;
     // session-22 probe), the forecast runs from rest at the requested step instead, so a smaller
     // --dt is the remedy the divergence message suggests it is.
+    // (Only when the start-up step is the coarser one: from --dt 0.025 s up it is 3.2x, from 0.08 s
+    // it is no coarser, and a retry would fail the same way. The counts of steps and right-hand
+    // sides are those of the runs that made the answer; a dropped start-up's are not added.)
     bool started = false;
     Summary a;
     try {
       a = run(m, rest_state(m), coarse, &mid, &wake);
       started = true;
     } catch (const SimulationDiverged&) {
+      if (!(coarse.dt > spec.run.dt)) throw;
     }
     if (started) {
       RunOptions fine = spec.run;
@@ -68,8 +72,9 @@ std::string force_balance_note(const Summary& s, bool towed) {
   char b[320];
   std::snprintf(b, sizeof b,
                 "the period means do not balance: thrust T_S %.2f N against hull resistance R_hull %.2f N "
-                "(%.0f %% apart; a steady boat's agree within a few per cent): the time step does not "
-                "resolve this case's motion; check it with a smaller --dt",
+                "(%.1f %% apart; in a resolved steady run they agree within a few per cent): the time "
+                "step may not resolve this case's motion; check it with a smaller --dt (a gap that stays "
+                "is the model's: seen with a foil resting against its stops)",
                 T, R, 100.0 * rel);
   return b;
 }

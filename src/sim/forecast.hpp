@@ -32,8 +32,8 @@ struct CaseSpec {
   /// decides which one a run reaches, so the start-up is checked against the run from rest at the
   /// requested step: on all 16 paper cells (tests/test_warm_start.cpp: 15 within 0.5 %, the
   /// 16th, the creeping 0.15 m / 8 m, at 0.7 %) and, against runs at 0.0125 s, on a 1,000-case
-  /// design sweep (RunOptions::dt). docs/development-log.md, Speed. A start-up that diverges (its
-  /// step is coarser than the requested one) is dropped for a run from rest at run.dt.
+  /// design sweep (RunOptions::dt). docs/development-log.md, Speed. A start-up that diverges at a
+  /// step coarser than the requested one is dropped for a run from rest at run.dt.
   /// Off: one run from rest at run.dt.
   bool warm_start = true;
 };
@@ -52,8 +52,13 @@ ForecastResult forecast(const CaseSpec& spec);
 /// of a periodic state the boat's momentum does not change, so the mean foil thrust T_S equals
 /// the mean hull resistance R_hull (0.25 m / 8 m: 37.65 against 37.61 N). Apart by more than
 /// kForceBalanceTolerance, the step has not resolved the motion (a foil slamming its stops,
-/// a very large foil, a step of 0.1-0.2 s in short waves: 58 against 23 N at --dt 0.2 where
-/// 0.01 s gives 16 N; session-22 probe), and the numbers are not to be trusted as they stand.
+/// a step of 0.1-0.2 s with fast damping: ten times the viscous heave damping with the Wagner
+/// lift at --dt 0.1, 15.3 against 12.8 N where 0.01 s gives 12.7 against 12.5; session-22
+/// probe), and the numbers are not to be trusted as they stand. A gap that a smaller step does
+/// not close is the model's own: with a foil resting against its stops (0.15 m / 6 m with 0.5 m
+/// spans and a 300 N m/rad bow spring: 4.8 against 5.85 N at every step down to 0.005 s; with the
+/// stops at 60 deg 5.56 against 5.68) the mean forces do not close, which is left for a later
+/// look at the stop's force bookkeeping (session-22 review).
 /// "" when they balance, the run is towed (the carriage takes the difference), not steady, or in
 /// still water. One line, naming both means and a remedy.
 std::string force_balance_note(const Summary& s, bool towed);

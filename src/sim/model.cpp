@@ -228,6 +228,29 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
                                 format_g(reach, 4) + " m, the deepest reach of " + deepest +
                                 " (" + deepest + ".depth + the chord aft of its hinge)");
   m.heave_natural_omega = std::sqrt(c33 / vertical_mass);
+  {
+    // b33 = C rho g^2 (2 sin(omega^2 b / 2g) exp(-omega^2 T / g))^2 / omega^3 per unit length, as
+    // in the strip forces (hydro/hull_strips.cpp), scanned over the encounter frequencies the
+    // right-hand side can use (sim/dynamics.cpp clamps omega_e at 0.3 omega_n from below).
+    const double g = m.env.g, T = m.section.draft;
+    double pitch_inertia = m.hull_inertia;
+    for (int i = 0; i < m.strips.n; ++i) pitch_inertia += m.strips.a33dx[i] * m.strips.rx[i] * m.strips.rx[i];
+    double rate = m.heave_natural_omega;
+    for (int j = 0; j <= 60; ++j) {
+      const double om = (0.3 + 0.1 * j) * m.heave_natural_omega, w2 = om * om;
+      const double e = std::exp(-w2 * T / g);
+      const double pre = c.hull_radiation_damping * rho * g * g * 4.0 * e * e / (w2 * om);
+      double B33 = 0.0, B55 = 0.0;
+      for (int i = 0; i < m.strips.n; ++i) {
+        const double sn = std::sin(std::min(0.5 * M_PI, 0.5 * w2 * m.strips.bwl0[i] / g));
+        const double b = pre * sn * sn * m.strips.dx[i];
+        B33 += b;
+        B55 += b * m.strips.rx[i] * m.strips.rx[i];
+      }
+      rate = std::max({rate, B33 / vertical_mass, B55 / pitch_inertia});
+    }
+    m.hull_rate = rate;
+  }
   m.ramp_time = opt.ramp_periods * m.wave.period();
   m.wake_lead = v.foil[0].x <= v.foil[1].x ? 0 : 1;  // x: m aft of the bow
   m.added_resistance_length_factor =

@@ -98,6 +98,11 @@ struct Model {
   HingedSystem<3, 2> system;
 
   double heave_natural_omega = 0; ///< still-water heave natural frequency, rad/s
+  /// The hull's fastest own rate, 1/s: its heave natural frequency, or the decay rate of its
+  /// heave or pitch under the strip radiation damping (B33 / heave mass, B55 / pitch inertia) at
+  /// the worst encounter frequency the damping sees (>= 0.3 heave_natural_omega), whichever is
+  /// larger. The simulator splits steps for it as for a stiff hinge (shipped: ~6.5 /s, no split).
+  double hull_rate = 0;
   double ramp_time = 0;           ///< wave amplitude ramp-up time, s
 
   /// Rest state of the hull CG (earth z, m) and pitch (rad), from static equilibrium.

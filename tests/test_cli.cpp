@@ -1169,7 +1169,8 @@ TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
   ASSERT_EQ(j.status, 0) << j.err;
   EXPECT_NE(j.err.find("wavecat: warning: the period means do not balance"), std::string::npos) << j.err;
   EXPECT_TRUE(nlohmann::json::accept(j.out)) << j.out;
-  EXPECT_NE(j.err.find("% apart; in a resolved steady run"), std::string::npos) << j.err;
+  EXPECT_NE(j.err.find("% apart; they agree within a few per cent"), std::string::npos) << j.err;
+  EXPECT_NE(j.err.find("check with a smaller --dt\n"), std::string::npos) << j.err;  // whole, not cut short
   // simulate --json warns as well (its table shares forecast's notes; review).
   const std::string csv = (std::filesystem::temp_directory_path() / "wavecat_unbalanced_sim.csv").string();
   const Result sj = wavecat("simulate --json --duration 200 --wave-height 0.25 --wavelength 8 "

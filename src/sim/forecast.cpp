@@ -69,12 +69,13 @@ std::string force_balance_note(const Summary& s, bool towed) {
   const double T = s.thrust_total_mean, R = s.hull_resistance_mean;
   const double rel = std::abs(T - R) / std::max({std::abs(T), std::abs(R), 1.0});
   if (!(rel > kForceBalanceTolerance)) return "";
-  char b[320];
+  // (Sized for the longest numbers: the message was cut short in a 320-byte buffer; review.)
+  char b[640];
   std::snprintf(b, sizeof b,
                 "the period means do not balance: thrust T_S %.2f N against hull resistance R_hull %.2f N "
-                "(%.1f %% apart; in a resolved steady run they agree within a few per cent): the time "
-                "step may not resolve this case's motion; check it with a smaller --dt (a gap that stays "
-                "is the model's: seen with a foil resting against its stops)",
+                "(%.1f %% apart; they agree within a few per cent when the motion repeats every "
+                "encounter period): the time step may not resolve the motion, or the motion is "
+                "irregular (a foil hitting its stops); check with a smaller --dt",
                 T, R, 100.0 * rel);
   return b;
 }

@@ -55,10 +55,13 @@ ForecastResult forecast(const CaseSpec& spec);
 /// a step of 0.1-0.2 s with fast damping: ten times the viscous heave damping with the Wagner
 /// lift at --dt 0.1, 15.3 against 12.8 N where 0.01 s gives 12.7 against 12.5; session-22
 /// probe), and the numbers are not to be trusted as they stand. A gap that a smaller step does
-/// not close is the model's own: with a foil resting against its stops (0.15 m / 6 m with 0.5 m
-/// spans and a 300 N m/rad bow spring: 4.8 against 5.85 N at every step down to 0.005 s; with the
-/// stops at 60 deg 5.56 against 5.68) the mean forces do not close, which is left for a later
-/// look at the stop's force bookkeeping (session-22 review).
+/// not close means the motion does not repeat every encounter period: over a window the
+/// impulse T_S - R_hull equals the momentum change, M times the difference of the instantaneous
+/// speeds at its ends, which vanishes only for a periodic motion. A foil hitting its stops
+/// irregularly (0.15 m / 6 m with 0.5 m spans and a 300 N m/rad bow spring, sailing backward at
+/// 0.32 m/s: 4.8 against 5.85 N at every step down to 0.005 s, 20 s block means of T_S - R_hull
+/// scattering by +-2.6 N at a steady speed; with the stops at 60 deg 5.56 against 5.68) is such a
+/// case (session-22 review).
 /// "" when they balance, the run is towed (the carriage takes the difference), not steady, or in
 /// still water. One line, naming both means and a remedy.
 std::string force_balance_note(const Summary& s, bool towed);

@@ -789,3 +789,26 @@ TEST(SweepCli, TheCommentLineGivesTheVariedParametersUnits) {
   const std::string first = lines_of(slurp(d / "u.csv"))[0];
   EXPECT_NE(first.find(" units: foil1.stiffness N m/rad; foil1.stop_angle deg [fingerprint "), std::string::npos) << first;
 }
+
+// An ok row whose period means do not balance carries force_balance_note's warning in its
+// message column, and the sweep says how many rows of the run do (session 22). Case: ten times
+// the viscous heave damping with the Wagner lift at --dt 0.1 (T_S 15.3 against R_hull 12.8 N),
+// beside the same boat without the viscous damping, which balances.
+TEST(SweepCli, OkRowsWhoseMeansDoNotBalanceCarryTheWarning) {
+  const fs::path d = scratch();
+  const CliRun r = run_wavecat("sweep --vary coef.hull_viscous_heave=0,10 --set coef.foil_unsteady=1 --wave-height 0.25 "
+                               "--wavelength 8 --dt 0.1 --threads 1 --out s.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("wavecat: warning: 1 ok row of this run carries a warning in its message column"),
+            std::string::npos) << r.err;
+  const auto ls = lines_of(slurp(d / "s.csv"));
+  ASSERT_EQ(ls.size(), 4u);
+  const auto cols = split_csv_line(ls[1]);
+  const auto a = split_csv_line(ls[2]), b = split_csv_line(ls[3]);
+  ASSERT_EQ(a.size(), cols.size());
+  ASSERT_EQ(b.size(), cols.size());
+  EXPECT_EQ(a[cols.size() - 2], "ok");
+  EXPECT_EQ(a.back(), "");
+  EXPECT_EQ(b[cols.size() - 2], "ok");
+  EXPECT_EQ(b.back().rfind("the period means do not balance: thrust T_S ", 0), 0u) << b.back();
+}

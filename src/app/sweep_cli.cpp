@@ -318,9 +318,11 @@ int cmd_sweep(const SweepOptions& o) {
   SweepRunOptions ro;
   ro.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ProgressBar bar(resumed, cases.size());
+  std::size_t warned = 0;  // ok rows with force_balance_note's warning in their message
   ro.on_row = [&](const SweepCase& c, const CaseOutcome& out) {
     w.line(csv_row(spec, c, out));
     counts[static_cast<int>(out.status)]++;
+    if (out.status == CaseStatus::Ok && !out.message.empty()) ++warned;
     if (!speed.empty() && out.status == CaseStatus::Ok) speed[c.index] = out.result.summary.velocity_mean;
   };
   ro.on_progress = [&](std::size_t n, std::size_t) {
@@ -360,6 +362,12 @@ int cmd_sweep(const SweepOptions& o) {
   std::printf("wavecat sweep: %zu case%s (%zu ok, %zu diverged, %zu invalid; %zu resumed) written to %s in %.2f s (%zu thread%s)\n",
               cases.size(), cases.size() == 1 ? "" : "s", counts[0], counts[1], counts[2], resumed, o.out.c_str(), secs, used,
               used == 1 ? "" : "s");
+  if (warned > 0)
+    std::fprintf(stderr,
+                 "wavecat: warning: %zu ok row%s of this run carr%s a warning in %s message column: the "
+                 "period means do not balance (an unresolved step or an irregular motion; check with a "
+                 "smaller --dt)\n",
+                 warned, warned == 1 ? "" : "s", warned == 1 ? "ies" : "y", warned == 1 ? "its" : "their");
 
   if (!spec.sea_states.empty()) {
     const std::size_t ns = spec.sea_states.size();

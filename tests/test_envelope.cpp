@@ -41,6 +41,18 @@ CalibrationEnvelope paper_envelope() {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
+// The shipped vessel and calibration in following waves of 0.45 m / 4 m, which catch the boat
+// within ~25 s and carry it at their celerity, 2.499 m/s (the WaveLocked tests below).
+CaseSpec surf_riding_case() {
+  CaseSpec cs;
+  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
+  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
+  cs.wave.height = 0.45;
+  cs.wave.wavelength = 4;
+  cs.wave.heading = Heading::Following;
+  return cs;
+}
+
 }  // namespace
 
 // The paper's grid (Tables 9-13) spans H = 0.15-0.30 m and lambda = 6-12 m in head seas.
@@ -186,12 +198,7 @@ TEST(EnvelopeCli, SweepMarksEachRowByItsSeaState) {
 // still sails at 0.98 m/s in 0.2 m following waves of 4 m, which caught the boat up to session 17). Before, the forecast failed with "duration = 16.006 s:
 // too short", a duration nobody asked for.
 TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
-  CaseSpec cs;
-  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
-  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = 0.45;
-  cs.wave.wavelength = 4;
-  cs.wave.heading = Heading::Following;
+  CaseSpec cs = surf_riding_case();
   try {
     forecast(cs);
     FAIL() << "expected WaveLocked";
@@ -222,12 +229,7 @@ TEST(WaveLocked, SurfRidingIsReportedAsSuchWithTheCelerity) {
 // took 9,000 steps at 0.04 s before). A run to the end (simulate) still runs the whole duration.
 // 0.45 m / 4 m following: captured within ~25 s, so the run must end well before 100 s.
 TEST(WaveLocked, AForecastStopsSoonAfterTheCaptureARunToTheEndDoesNot) {
-  CaseSpec cs;
-  load_parameter_file(default_vessel_path(), false, cs.vessel, cs.coef);
-  load_parameter_file(default_coefficients_path(), true, cs.vessel, cs.coef);
-  cs.wave.height = 0.45;
-  cs.wave.wavelength = 4;
-  cs.wave.heading = Heading::Following;
+  CaseSpec cs = surf_riding_case();
   const Model m = build_model(cs.vessel, cs.coef, cs.wave, cs.build);
   for (const bool to_the_end : {false, true}) {
     RunOptions o;

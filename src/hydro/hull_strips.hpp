@@ -12,6 +12,8 @@
 //
 // Frames and signs (multibody/planar.hpp): earth x forward, z up; hull pitch theta positive bow
 // down; forces on the hull in the earth frame, N; generalized pitch moment about the hull CG, N m.
+#include <cmath>
+
 #include "hydro/hull.hpp"
 
 namespace wavecat {
@@ -54,6 +56,16 @@ struct StripFlow {
   alignas(64) double wz[kMaxStrips];
   alignas(64) double ut_rest[kMaxStrips];
 };
+
+/// The strips' 2-D radiation damping b33 = C rho g^2 A^2 / omega^3 with A = 2 sin(omega^2 b / 2g)
+/// exp(-omega^2 T / g) has the prefactor C rho g^2 4 exp(-2 omega^2 T / g) / omega^3 (omega the
+/// encounter frequency, rad/s; T the draft, m; C = Coefficients::hull_radiation_damping): the
+/// right-hand side's StripMotion::damping_prefactor and the model's hull_rate bound share it.
+inline double radiation_damping_prefactor(double C, double rho, double g, double omega, double draft) {
+  const double w2 = omega * omega;
+  const double e = std::exp(-w2 * draft / g);
+  return C * rho * g * g * 4.0 * e * e / (w2 * omega);
+}
 
 /// Hull motion and the per-evaluation constants of the strip forces.
 struct StripMotion {

@@ -64,9 +64,7 @@ bool evaluate(const Model& m, const State& s, Vec9& qdd, Vec4& lambda, Outputs* 
             : m.heave_natural_omega;
   // 2-D radiation damping: b33 = rho g^2 A^2 / omega^3, A = 2 sin(omega^2 b/2g) exp(-omega^2 T/g).
   const double w2 = omega_e * omega_e;
-  const double damp_exp = std::exp(-w2 * m.section.draft / g);
-  const double damp_pre = cf.hull_radiation_damping * rho * g * g * 4.0 * damp_exp * damp_exp /
-                          (w2 * omega_e);
+  const double damp_pre = radiation_damping_prefactor(cf.hull_radiation_damping, rho, g, omega_e, m.section.draft);
   double hull_fk_x = 0.0;   // Froude-Krylov x-force on the hull (strip sum)
   double hull_rf = 0.0, hull_rw = 0.0, hull_raw = 0.0;  // friction, wave making, added (+ aft)
   double gb_integral = 0.0; // sum of b33 dx w_r^2 (Gerritsma-Beukelman)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 #include <limits>
+#include <optional>
 
 namespace wavecat {
 
@@ -37,22 +38,20 @@ ForecastResult forecast(const CaseSpec& spec) {
     // (Only when the start-up step is the coarser one: from --dt 0.025 s up it is 3.2x, from 0.08 s
     // it is no coarser, and a retry would fail the same way. The counts of steps and right-hand
     // sides are those of the runs that made the answer; a dropped start-up's are not added.)
-    bool started = false;
-    Summary a;
+    std::optional<Summary> a;  // empty: the start-up diverged and is dropped
     try {
       a = run(m, rest_state(m), coarse, &mid, &wake);
-      started = true;
     } catch (const SimulationDiverged&) {
       if (!(coarse.dt > spec.run.dt)) throw;
     }
-    if (started) {
+    if (a) {
       RunOptions fine = spec.run;
-      fine.duration = spec.run.duration - a.simulated_time;  // >= reserve
+      fine.duration = spec.run.duration - a->simulated_time;  // >= reserve
       r.summary = run(m, mid, fine, nullptr, &wake);
-      r.summary.steps += a.steps;
-      r.summary.rhs_evaluations += a.rhs_evaluations;
-      r.summary.simulated_time += a.simulated_time;
-      r.summary.constraint_residual_max = std::max(r.summary.constraint_residual_max, a.constraint_residual_max);
+      r.summary.steps += a->steps;
+      r.summary.rhs_evaluations += a->rhs_evaluations;
+      r.summary.simulated_time += a->simulated_time;
+      r.summary.constraint_residual_max = std::max(r.summary.constraint_residual_max, a->constraint_residual_max);
     } else {
       r.summary = run(m, rest_state(m), spec.run);
     }

@@ -238,8 +238,7 @@ Model build_model(const Vessel& v, const Coefficients& c, const WaveSpec& wave,
     double rate = m.heave_natural_omega;
     for (int j = 0; j <= 60; ++j) {
       const double om = (0.3 + 0.1 * j) * m.heave_natural_omega, w2 = om * om;
-      const double e = std::exp(-w2 * T / g);
-      const double pre = c.hull_radiation_damping * rho * g * g * 4.0 * e * e / (w2 * om);
+      const double pre = radiation_damping_prefactor(c.hull_radiation_damping, rho, g, om, T);
       double B33 = 0.0, B55 = 0.0;
       for (int i = 0; i < m.strips.n; ++i) {
         const double sn = std::sin(std::min(0.5 * M_PI, 0.5 * w2 * m.strips.bwl0[i] / g));

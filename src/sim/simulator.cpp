@@ -122,6 +122,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   };
   const double two_pi = 2.0 * M_PI;
   const double dt = opt.dt;
+  const bool towed = std::isfinite(m.switches.tow_speed);  // speed imposed (towing-tank mode)
 
   Vec9 inv_mass;
   inv_mass << 1.0 / m.hull_mass, 1.0 / m.hull_mass, 1.0 / m.hull_inertia, 1.0 / m.foils[0].mass,
@@ -226,8 +227,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // threshold is stability (RK4's 2.79 on the real axis), not the hinge's accuracy bound, so the
   // default 0.04 s step (rate x step = 1.2) stays one step.
   const int nsub_carriage =
-      std::isfinite(m.switches.tow_speed)
-          ? static_cast<int>(std::ceil(dt * kCarriageRate / kCarriageRateStep - 1e-9))
+      towed ? static_cast<int>(std::ceil(dt * kCarriageRate / kCarriageRateStep - 1e-9))
           : 1;
   // The hull's own fastest rate (Model::hull_rate: heave natural frequency, radiation-damping
   // decay) splits steps by the hinge's accuracy bound: a light hull with heavy radiation damping
@@ -270,7 +270,6 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // frequency we; no period for 2x the longest one (and two wave periods) with |we| <= 2 % of
   // omega is surf-riding, with we < -2 % of omega overtaking.
   enum class Lock { kNone, kRiding, kOvertaking };
-  const bool towed_run = std::isfinite(m.switches.tow_speed);
   auto lock_now = [&]() {
     if (!waves || !std::isfinite(t_ref) || !(s.t > t_ref)) return Lock::kNone;
     const double since = s.t - t_ref;
@@ -288,6 +287,35 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   std::array<State, kMaxStopSubsteps> sub_state;
   std::array<Outputs, kMaxStopSubsteps> sub_out;
   int n_sub = 0;
+
+  // Period bookkeeping of one sample (a substep boundary or a step's end): splits the interval
+  // since the previous sample at encounter-period boundaries and integrates the means.
+  auto book = [&](const State& st, const Outputs& o) {
+    const Sample cs = sample_of(st, o);
+    const double psi = phase(st);
+    double frac0 = 0.0;
+    while (psi >= next_boundary && psi > psi_prev) {
+      const double f = (next_boundary - psi_prev) / (psi - psi_prev);
+      cur.add(prev, cs, frac0, f);
+      cur.t1 = prev.t + f * (cs.t - prev.t);
+      periods.push_back(cur);
+      longest = std::max(longest, cur.length());
+      cur = Window{};
+      cur.t0 = periods.back().t1;
+      frac0 = f;
+      t_ref = cur.t0;
+      psi_ref = next_boundary;
+      next_boundary += two_pi;
+    }
+    if (std::isnan(t_ref) && st.t >= std::max(initial.t, ramp_end)) {
+      t_ref = st.t;
+      psi_ref = psi;
+    }
+    cur.add(prev, cs, frac0, 1.0);
+    track_extrema(cur, st, o);
+    prev = cs;
+    psi_prev = psi;
+  };
 
   for (long step = 0; step < max_steps; ++step) {
     // ---- RK4 (a1 already holds the derivative at s). Near a hinge stop the step is split into
@@ -357,34 +385,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     }
     if (opt.observer) opt.observer(s, out);
 
-    // ---- period bookkeeping (split the step at encounter-period boundaries), over the step's
-    // substep boundaries and its end
-    auto book = [&](const State& st, const Outputs& o) {
-      const Sample cs = sample_of(st, o);
-      const double psi = phase(st);
-      double frac0 = 0.0;
-      while (psi >= next_boundary && psi > psi_prev) {
-        const double f = (next_boundary - psi_prev) / (psi - psi_prev);
-        cur.add(prev, cs, frac0, f);
-        cur.t1 = prev.t + f * (cs.t - prev.t);
-        periods.push_back(cur);
-        longest = std::max(longest, cur.length());
-        cur = Window{};
-        cur.t0 = periods.back().t1;
-        frac0 = f;
-        t_ref = cur.t0;
-        psi_ref = next_boundary;
-        next_boundary += two_pi;
-      }
-      if (std::isnan(t_ref) && st.t >= std::max(initial.t, ramp_end)) {
-        t_ref = st.t;
-        psi_ref = psi;
-      }
-      cur.add(prev, cs, frac0, 1.0);
-      track_extrema(cur, st, o);
-      prev = cs;
-      psi_prev = psi;
-    };
+    // ---- period bookkeeping over the step's substep boundaries and its end (book, above)
     for (int k = 0; k < n_sub; ++k) book(sub_state[k], sub_out[k]);
     book(s, out);
 
@@ -400,7 +401,6 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     if (check && n >= 3 * B && periods[n - 3 * B].t0 >= ramp_end) {
       checked_n = n;
       // Self-propelled: the speed must settle; towed (speed imposed): the total thrust.
-      const bool towed = std::isfinite(m.switches.tow_speed);
       auto block = [&](int first) {
         double iq = 0.0, len = 0.0;
         for (int j = first; j < first + B; ++j) {
@@ -447,7 +447,7 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     // for, and a towed run (speed imposed, so no capture to wait for) keeps the end-of-run check:
     // towed at 98 % of the celerity its encounter periods last ~200 s, which the "too short"
     // refusal below names. The check after the loop names the lock.
-    if (opt.stop_when_steady && !towed_run && s.t - t_ref > 10.0 * sum.wave_period && lock_now() != Lock::kNone)
+    if (opt.stop_when_steady && !towed && s.t - t_ref > 10.0 * sum.wave_period && lock_now() != Lock::kNone)
       break;
   }
   sum.simulated_time = s.t - initial.t;
@@ -469,7 +469,6 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
     const double since = s.t - t_ref;
     const double we = (phase(s) - psi_ref) / since;
     const double c = om / k, v = (om - we) / k;  // both along the waves' direction of travel
-    const bool towed = std::isfinite(m.switches.tow_speed);
     const Lock lock = lock_now();
     const bool riding = lock == Lock::kRiding, overtaking = lock == Lock::kOvertaking;
     if (riding || overtaking || (since > 10.0 * sum.wave_period && since > 3.0 * longest)) {

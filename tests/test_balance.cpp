@@ -93,7 +93,7 @@ TEST(Balance, StillWaterHasOneStableEquilibriumAtRest) {
 }
 
 // Consistency of the force bookkeeping: at 0.25 m / 8 m the towed balance point lies just above
-// the self-propelled speed (session 22: 0.694 against 0.6880 m/s, 0.8 %; session 21: 0.694 against 0.6875 m/s, 0.9 %; session 20: 0.704 against 0.680 m/s, 3.4 %; session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
+// the self-propelled speed (session 23: 0.694 against 0.6876 m/s, 0.9 %; session 22: 0.694 against 0.6880 m/s, 0.8 %; session 21: 0.694 against 0.6875 m/s, 0.9 %; session 20: 0.704 against 0.680 m/s, 3.4 %; session 18: 0.699 against 0.675 m/s, 3.5 %; session 16: 0.737 against
 // 0.705 m/s, 4.4 %; the free boat's surge
 // oscillation changes its mean forces at one mean speed, README "balance"; until session 15 the
 // two agreed within 1 %). A sign or bookkeeping error in T_S or R_hull (towed, free, or only one
@@ -147,8 +147,8 @@ TEST(BalanceCli, JsonAndCsvCarryTheCurveAndTheEquilibria) {
   EXPECT_EQ(j["points"][0]["status"], "ok");
   ASSERT_GE(j["equilibria"].size(), 1u);
   EXPECT_TRUE(j["equilibria"][0]["stable"].get<bool>());
-  // The forecast (0.6880 m/s) is 0.8 % below the towed equilibrium (0.6939), inside the 3 % match
-  // (session 21, with the stern pair's own spring; 0.680 against 0.704 m/s, 3.3 % and outside, in
+  // The forecast (0.6876 m/s) is 0.9 % below the towed equilibrium (0.6939), inside the 3 % match
+  // (session 23; 0.6880 in session 22; session 21, with the stern pair's own spring; 0.680 against 0.704 m/s, 3.3 % and outside, in
   // session 20; 0.675 against 0.699 m/s in session 18, 0.705 against 0.737 m/s in session 17).
   EXPECT_TRUE(j["forecast_at_stable_equilibrium"].get<bool>());
   EXPECT_TRUE(j["equilibria"][0]["released_velocity_mps"].is_number());

@@ -643,6 +643,15 @@ TEST(Cli, DurationBoundsTheWholeForecast) {
   const Result r = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8 --duration 5");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("duration = 5 s: too short for one whole encounter period after start-up"), std::string::npos) << r.err;
+  // Still water has neither a wave ramp nor a wave period to quote: its averaging periods are
+  // heave natural periods (1.53 s for the bundled vessel; the message named a 2.26 s wave period
+  // until session 23, probe).
+  const Result calm = wavecat("simulate --wave-height 0 --wavelength 8 --duration 5 --out " + temp_path("calm5.csv"));
+  EXPECT_EQ(calm.status, 1);
+  EXPECT_NE(calm.err.find("too short for one whole averaging period in still water"), std::string::npos) << calm.err;
+  EXPECT_NE(calm.err.find("heave periods of ~1.53 s"), std::string::npos) << calm.err;
+  EXPECT_EQ(calm.err.find("wave ramp"), std::string::npos) << calm.err;
+  EXPECT_FALSE(std::filesystem::exists(temp_path("calm5.csv")));  // no half-written output
 }
 
 // Reference: the session-11 input review. A coefficients file's [correlation] that is no

@@ -16,7 +16,7 @@ namespace {
 // of 0.6821 m/s while the forecast of the same set goes on to 0.605 m/s: the check must flag it
 // metastable (that set was fitted with the 3/4-chord force direction, set below: the built-in
 // default is the mid-chord one since session 17). The shipped set at 0.25 m / 8 m (window 0.6882 m/s,
-// forecast 0.6880, calibration/REPORT.md, session 22 (0.6875 at session 21's 0.025 s step); 0.6805 in session 20, 0.6747 in sessions 18-19, 0.7056 in 17) is steady well inside both runs and must not be flagged, at
+// forecast 0.6876, calibration/REPORT.md, session 23 (0.6880 in session 22, before its fine phase averaged whole periods; 0.6875 at session 21's 0.025 s step); 0.6805 in session 20, 0.6747 in sessions 18-19, 0.7056 in 17) is steady well inside both runs and must not be flagged, at
 // dt or at dt/2.
 TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   Vessel v;
@@ -49,7 +49,7 @@ TEST(FitConsistency, FlagsAFitThatDescribesAPlateauAndPassesTheShippedSet) {
   ASSERT_EQ(good.size(), 1u);
   EXPECT_FALSE(good[0].metastable) << good[0].forecast;
   EXPECT_FALSE(good[0].step_sensitive) << good[0].forecast_half;
-  EXPECT_NEAR(good[0].forecast, 0.6880, 0.005);
+  EXPECT_NEAR(good[0].forecast, 0.6876, 0.005);
   EXPECT_FALSE(good[0].long_run_differs) << good[0].long_run;
   EXPECT_NEAR(good[0].long_run, 0.6882, 0.005);  // steady: the 1200 s run ends where the 300 s one does
   const std::string md = fit_consistency_markdown(good, e.dt);

@@ -11,7 +11,9 @@
 // finer speed grid and the refit, and in session 18 when the hull's forward-speed terms of strip
 // theory went into the shipped model and its fit, in session 20 when dynamic stall did, and in
 // session 21 when the stern pair got its own hinge spring; in session 22 the default step
-// became 0.04 s and the start-up criterion 1 %, which moved these by 0.01-0.07 %;
+// became 0.04 s and the start-up criterion 1 %, which moved these by 0.01-0.07 %, and in session
+// 23 the forecast's fine phase averaged whole encounter periods (its first one had been short by
+// up to a start-up step), which moved them by 0.0001-0.06 %;
 // calibration/REPORT.md lists the same cells).
 #include <gtest/gtest.h>
 
@@ -27,10 +29,10 @@ using wavecat_test::shipped_case;
 // (CFD Table 11 for comparison: 0.69, 0.53, 0.49, 0.17 m/s).
 TEST(ShippedModel, ForecastSpeedsAreThoseOfTheShippedCalibration) {
   const struct { double H, L, V, T; } pins[] = {
-      {0.25, 8.0, 0.6880074684, 37.6544},
-      {0.20, 6.0, 0.5246915863, 32.9714},
-      {0.30, 12.0, 0.5141995164, 19.1769},
-      {0.15, 10.0, 0.1983801714, 4.15812},
+      {0.25, 8.0, 0.6876175214, 37.5648},
+      {0.20, 6.0, 0.5246909348, 32.9711},
+      {0.30, 12.0, 0.5141072619, 19.1763},
+      {0.15, 10.0, 0.1983688991, 4.14776},
   };
   for (const auto& p : pins) {
     const wavecat::ForecastResult r = wavecat::forecast(shipped_case(p.H, p.L));

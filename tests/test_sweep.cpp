@@ -436,21 +436,22 @@ TEST(SweepCli, ResumeAfterTornWriteGivesTheSameFile) {
       // in session 20 as well (dynamic stall): 0aaa14496171581b with the session-19 file, and in
       // session 21 (the stern pair's own spring): 2dd5028a90e197e6 with the session-20 file.
       // Session 22 added the results-version token (sweep.cpp kSweepResultsVersion: the same
-      // options computed other numbers): 20448b050112fa41 before, so session-21 files are refused.
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "029672255a417662");
+      // options computed other numbers): 20448b050112fa41 before, so session-21 files are refused;
+      // session 23 bumped it (whole periods in the fine phase): 029672255a417662 before.
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "88d3935337c84357");
       // The hull's forward-speed terms off (a later switch, left out of the fingerprint at 0; the
       // built-in default is 1 since session 18): the same spec with variant N's coefficients
       // (hull_forward_speed_terms = 0) kept the fingerprint the session-17 build gave it
       // (39b1981dc3f6a011, measured on commit 3203f93 with that session's N file, which had no
       // such key) until session 20 changed the header (above), and session 22 the results token
-      // (2b84f031c3fe4509 before).
+      // (2b84f031c3fe4509 before), and session 23 (6ccd76de0779da40 before).
       // (The N file predates coef.hinge_stiffness_stern, a later switch: loaded over the shipped
       // set here, it would keep the shipped value; `--coefficients` starts from the defaults, 0.)
       spec.base.coef.hinge_stiffness_stern = 0.0;
       load_parameter_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/variants/fitted/N_attached_only.toml", true,
                           spec.base.vessel, spec.base.coef);
       ASSERT_EQ(spec.base.coef.hull_forward_speed_terms, 0.0);
-      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "6ccd76de0779da40");
+      EXPECT_EQ(sweep_fingerprint(spec, expand_cases(spec)), "1c23f0f1f99b8177");
     }
     std::ofstream(d / "legacy.csv", std::ios::binary) << legacy;
     const CliRun r = run_wavecat(sweep + " --threads 2 --resume --out legacy.csv", d);

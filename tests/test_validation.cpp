@@ -190,7 +190,9 @@ TEST(Validate, ExitCodeMatchesItsVerdictForTheShippedCoefficients) {
       EXPECT_LT(std::abs(d), 0.025) << f.dump();
     ASSERT_TRUE(f["long_run_mps"].is_number()) << f.dump();
     const double dl = f["long_run_rel_difference"];
-    EXPECT_NEAR(dl, f["long_run_mps"].get<double>() / f["forecast_mps"].get<double>() - 1.0, 1e-12);
+    // The forecast relative to the long run, the sign convention of rel_difference (forecast
+    // relative to the window).
+    EXPECT_NEAR(dl, f["forecast_mps"].get<double>() / f["long_run_mps"].get<double>() - 1.0, 1e-12);
     EXPECT_EQ(f["long_run_differs"].get<bool>(), std::abs(dl) > 0.025) << f.dump();
     leaves += f["long_run_differs"].get<bool>();
     EXPECT_LT(std::abs(dl), 0.01) << f.dump();

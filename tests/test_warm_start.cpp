@@ -89,3 +89,23 @@ TEST(WarmStart, ADivergingStartUpFallsBackToARunFromRestAtTheRequestedStep) {
   EXPECT_LT(fine.velocity_mean, -0.1);
   EXPECT_NEAR(s.velocity_mean, fine.velocity_mean, 0.02 * std::abs(fine.velocity_mean));
 }
+
+// The fine phase starts where the start-up stopped, up to one start-up step past an encounter
+// period boundary. Its periods must still be whole: over N whole periods the encounter phase
+// omega t + k x (head seas) gains 2 pi N, so the mean encounter period equals 2 pi / (omega + k V_C)
+// with V_C the window's mean speed (to the O(dt^2) difference between the trapezoidal mean of u and
+// RK4's x; 1e-7 measured). Until session 23 the fine phase counted the part-period before its first
+// boundary as a period, inside the window whenever the first check passed: at 0.25 m / 8 m the
+// mean encounter period was 1.89094 s against 1.89475 s from the speed (2e-3 off; probe), and
+// 0.20 m / 6 m, whose first check failed, was right.
+TEST(WarmStart, FinePhaseAveragesWholeEncounterPeriods) {
+  for (double H : {0.25, 0.15}) {
+    const double L = 8.0;
+    const wavecat::Summary s = wavecat::forecast(grid_case(H, L)).summary;
+    ASSERT_TRUE(s.steady) << H;
+    const double k = 2.0 * M_PI / L, omega = 2.0 * M_PI / s.wave_period;
+    const double doppler = 2.0 * M_PI / (omega + k * s.velocity_mean);
+    EXPECT_NEAR(s.encounter_period / doppler, 1.0, 1e-5) << "H = " << H << " m: " << s.encounter_period
+                                                        << " s against " << doppler << " s";
+  }
+}

@@ -290,7 +290,9 @@ ValidationReport validate(const Vessel& v, const Coefficients& c, const Referenc
     for (int k = 0; k < nf; ++k) {
       ForecastConsistencyRow& r = rows[k];
       r.long_run = v_long[k];
-      r.long_run_difference = (r.long_run - r.forecast) / r.forecast;
+      // The forecast relative to each reference, window and long run alike (until session 23 this
+      // one was the long run relative to the forecast: the same row had two signs; probe).
+      r.long_run_difference = (r.forecast - r.long_run) / r.long_run;
       r.long_run_differs = std::isfinite(r.long_run_difference) &&
                            std::abs(r.long_run_difference) > kMetastableTolerance;
     }
@@ -654,7 +656,8 @@ std::string format_validation(const ValidationReport& r) {
                   "long run = from rest at the same step, mean of its last encounter periods)\n",
                   kLongRunDuration);
     o << b;
-    std::snprintf(b, sizeof b, "  H (m)  lambda (m) window (m/s) forecast (m/s)   diff  steady after  %.0f s run (m/s)   diff\n",
+    std::snprintf(b, sizeof b, "  H (m)  lambda (m) window (m/s) forecast (m/s)   diff  steady after  %.0f s run (m/s)   diff\n"
+                  "  (diff: the forecast relative to the window, and to the long run)\n",
                   kLongRunDuration);
     o << b;
     for (const auto& f : r.forecast_consistency) {

@@ -96,7 +96,7 @@ struct ForecastConsistencyRow {
   double forecast = 0;  ///< V_C that `forecast` reports, m/s (NaN when it failed)
   bool steady = false;  ///< forecast reached its steady criterion
   double time_to_steady = 0;  ///< s
-  double relative_difference = 0;
+  double relative_difference = 0;  ///< (forecast - window) / window
   bool metastable = false;    ///< |difference| > kMetastableTolerance
   /// V_C of a kLongRunDuration run from rest (mean of its last average_periods encounter
   /// periods), m/s; NaN when it failed. Where it differs from the forecast by more than
@@ -104,7 +104,7 @@ struct ForecastConsistencyRow {
   /// the boat leaves later: the steady detector cannot tell a slow saddle-node "ghost" from a
   /// steady state, only a longer run can.
   double long_run = std::nan("");
-  double long_run_difference = std::nan("");  ///< (long_run - forecast) / forecast
+  double long_run_difference = std::nan("");  ///< (forecast - long_run) / long_run, like relative_difference
   bool long_run_differs = false;
   std::string error;
 };

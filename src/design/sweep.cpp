@@ -588,8 +588,9 @@ std::string csv_row(const SweepSpec& spec, const SweepCase& c, const CaseOutcome
 /// instead of being continued with rows that do not match its first ones. "22": session 22's
 /// 1 % start-up criterion, period means over substeps, the hull-rate and carriage splits and the
 /// force-balance message of ok rows (a resumed session-21 file mixed rows 0.7 % apart; review).
-/// Up to session 21 there was no token: those files are refused as well.
-constexpr const char* kSweepResultsVersion = "22";
+/// "23": the forecast's fine phase averages whole encounter periods (sim/simulator.cpp; rows move
+/// by up to ~0.1 %). Up to session 21 there was no token: those files are refused as well.
+constexpr const char* kSweepResultsVersion = "23";
 
 std::string sweep_fingerprint(const SweepSpec& spec, const std::vector<SweepCase>& cases) {
   std::uint64_t h = 1469598103934665603ull;

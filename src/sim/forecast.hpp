@@ -50,7 +50,7 @@ ForecastResult forecast(const CaseSpec& spec);
 
 /// A warning when a steady, self-propelled run's period means do not balance: over whole periods
 /// of a periodic state the boat's momentum does not change, so the mean foil thrust T_S equals
-/// the mean hull resistance R_hull (0.25 m / 8 m: 37.65 against 37.61 N). Apart by more than
+/// the mean hull resistance R_hull (0.25 m / 8 m: 37.56 against 37.53 N). Apart by more than
 /// kForceBalanceTolerance, the step has not resolved the motion (a foil slamming its stops,
 /// a step of 0.1-0.2 s with fast damping: ten times the viscous heave damping with the Wagner
 /// lift at --dt 0.1, 15.3 against 12.8 N where 0.01 s gives 12.7 against 12.5; session-22

@@ -178,7 +178,15 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   record_wake(out);
   Sample prev = sample_of(s, out);
   double psi_prev = phase(s);
-  double next_boundary = two_pi * (std::floor(psi_prev / two_pi) + 1.0);
+  // Period boundaries every 2 pi of encounter phase from the run's own start, so the first
+  // period is whole whatever phase the run starts at. From rest (psi = 0) they are the multiples
+  // of 2 pi, as before; the forecast's fine phase starts where the start-up stopped, up to one
+  // start-up step past one of those, and with boundaries at the multiples of 2 pi its first
+  // "period" was short by that much (0.046 s of 1.89 s at 0.25 m / 8 m) and inside the averaging
+  // window whenever the fine phase was steady at its first check: the mean encounter period came
+  // out 0.2 % short, 1.2 % in the speed it implies, and the means were not over whole periods
+  // (session-23 probe).
+  double next_boundary = psi_prev + two_pi;
   // Time and encounter phase of the last period boundary (or of the end of the wave ramp while
   // none has come): the mean encounter frequency since then tells a boat the waves no longer
   // pass (WaveLocked below).
@@ -528,6 +536,16 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
                     "--duration, or another speed or heading",
                     opt.duration, periods.empty() ? "more than " : "~", at_least, m.wave.period());
       throw std::invalid_argument(b);
+    }
+    if (!waves) {
+      // Still water has no wave ramp and no wave period: its averaging periods are heave
+      // natural periods after the same start-up time (the message quoted a wave ramp and a wave
+      // period of ~2.26 s that do not exist at H = 0; session-23 probe).
+      const double Tn = two_pi / m.heave_natural_omega;
+      throw std::invalid_argument(
+          "duration = " + g10(opt.duration) + " s: too short for one whole averaging period in still water (needs more than ~" +
+          g10(std::ceil(m.ramp_time + 2.0 * Tn)) + " s: a " + g10(std::round(m.ramp_time * 100.0) / 100.0) +
+          " s start-up, then whole heave periods of ~" + g10(std::round(Tn * 100.0) / 100.0) + " s)");
     }
     throw too_short_for_a_period(opt.duration, m.ramp_time, m.wave.period());
   }

@@ -109,3 +109,15 @@ TEST(WarmStart, FinePhaseAveragesWholeEncounterPeriods) {
                                                         << " s against " << doppler << " s";
   }
 }
+
+// The divergence check measures heave from the static equilibrium, not from where the fine
+// phase starts: a hull riding an 8 m / 1000 m swell heaves by +-4 m, and a fine phase started near
+// a crest "diverged" at 7 m from there at t = 389 s until session 23 (probe; the limit is 3 m
+// beyond H/2). The run from rest, and `simulate` to 800 s, were fine.
+TEST(WarmStart, FinePhaseMeasuresHeaveFromRest) {
+  wavecat::CaseSpec cs = grid_case(8.0, 1000.0);
+  cs.wave.depth = 10000.0;
+  cs.run.duration = 700.0;
+  const wavecat::Summary s = wavecat::forecast(cs).summary;  // throws SimulationDiverged before
+  EXPECT_NEAR(s.heave_amplitude, 4.0, 0.05);  // the hull follows the swell (kH/2 = 0.025)
+}

@@ -218,7 +218,10 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   double stop_contact_since[2] = {-1, -1};
   const double ramp_end = m.ramp_time;
   const long max_steps = static_cast<long>(std::ceil(opt.duration / dt - 1e-9));
-  const double z0 = initial.q[1];
+  // Heave is measured from the static equilibrium, not from `initial`: the forecast's fine phase
+  // starts wherever the start-up left the hull, up to H/2 off, and an 8 m swell (heave amplitude
+  // 4 m) then "diverged" at 7 m from that start (session-23 probe).
+  const double z0 = m.rest_z;
   const double heave_limit = 3.0 + (waves ? 0.5 * m.wave.spec().height : 0.0);  // m
 
   const double stop_substep =

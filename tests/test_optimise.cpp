@@ -516,3 +516,21 @@ TEST(OptimiseCli, TheHistoryCommentGivesTheVariablesUnits) {
             std::string::npos) << first;
   std::filesystem::remove(h);
 }
+
+// A sea state of weight 0 has no part in the weighted speed, so its failure must not fail the
+// design: with a surf-riding state (0.45 m / 4 m following, WaveLocked) at weight 0 the baseline
+// scored as failed and the returned "optimum" was below the baseline (session-23 probe). Now the
+// objective is the speed of the weighted state alone, the baseline's included.
+TEST(Optimise, AFailedSeaStateOfWeightZeroDoesNotFailTheDesign) {
+  OptimiseSpec spec = one_variable_spec("foil1.stiffness", 40, 300, 40);
+  spec.objective = ObjectiveKind::WeightedSpeed;
+  spec.sea_states = {{0.25, 8.0, Heading::Head, 1.0}, {0.45, 4.0, Heading::Following, 0.0}};
+  spec.max_evals = 3;
+  const OptimiseResult r = optimise(spec);
+  ASSERT_TRUE(r.found);
+  CaseSpec cs = spec.base;
+  cs.wave.height = 0.25;
+  cs.wave.wavelength = 8.0;
+  EXPECT_EQ(r.baseline.objective, forecast(cs).summary.velocity_mean);
+  EXPECT_GE(r.best.objective, r.baseline.objective);
+}

@@ -723,6 +723,35 @@ TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   EXPECT_NE(steep.err.find("steep.csv:4: wave.height = 5: must be"), std::string::npos) << steep.err;
 }
 
+// A failed sea state of weight 0 is counted in failed_sea_states but does not void the weighted
+// mean, in which it has no part: one surf-riding state (0.45 m / 4 m following) at weight 0 left
+// every design's mean empty (session-23 probe). The mean is then the weighted state's speed.
+TEST(SweepCli, AFailedSeaStateOfWeightZeroKeepsTheWeightedMean) {
+  const fs::path d = scratch();
+  {
+    std::ofstream f(d / "seas0.csv");
+    f << "wave_height_m,wavelength_m,heading,weight\n0.25,8,head,1\n0.45,4,following,0\n";
+  }
+  const CliRun r = run_wavecat("sweep --sea-states seas0.csv --out s0.csv --summary w0.csv", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto ls = lines_of(slurp(d / "s0.csv"));
+  ASSERT_EQ(ls.size(), 4u);
+  const auto cols = split_csv_line(ls[1]);
+  std::size_t vc = 0, st = 0;
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (cols[k] == "velocity_mean_mps") vc = k;
+    if (cols[k] == "status") st = k;
+  }
+  EXPECT_EQ(split_csv_line(ls[2])[st], "ok");
+  EXPECT_NE(split_csv_line(ls[3])[st], "ok");  // surf-riding: no encounter period to average
+  const auto sum = lines_of(slurp(d / "w0.csv"));
+  ASSERT_EQ(sum.size(), 3u);
+  const auto f = split_csv_line(sum[2]);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f[1], split_csv_line(ls[2])[vc]);
+  EXPECT_EQ(f[2], "1");
+}
+
 // Reference: the session-13 input audit: an ok row whose speed had been damaged into text
 // ("abc") was kept by --resume as a finished case. It is now refused, naming line and column,
 // and the file is left as it was.

@@ -376,21 +376,23 @@ int cmd_sweep(const SweepOptions& o) {
     // The table goes to stdout and, with --summary, to that file too (written whole, atomically).
     std::string table = "# wavecat sweep summary: weighted mean speed per design over " + std::to_string(ns) + " sea state" +
                         (ns == 1 ? "" : "s") +
-                        " (weights normalised to sum 1; empty when a sea state of the design failed)\n";
+                        " (weights normalised to sum 1; empty when a sea state of weight > 0 failed)\n";
     std::string head = "design";
     for (const auto& p : spec.parameters) head += "," + p.name;
     table += head + ",weighted_mean_speed_mps,failed_sea_states\n";
     for (std::size_t d = 0; d * ns < cases.size(); ++d) {
       double acc = 0;
-      std::size_t failed = 0;
+      std::size_t failed = 0, weighted_failed = 0;
       for (std::size_t j = 0; j < ns; ++j) {
         const double v = speed[d * ns + j];
-        if (std::isnan(v)) ++failed;
-        else acc += spec.sea_states[j].weight / wsum * v;
+        // A failed sea state of weight 0 is counted but does not void the mean it has no part in
+        // (session-23 probe: one surf-riding state at weight 0 emptied every design's mean).
+        if (std::isnan(v)) failed += 1, weighted_failed += spec.sea_states[j].weight != 0.0;
+        else if (spec.sea_states[j].weight != 0.0) acc += spec.sea_states[j].weight / wsum * v;
       }
       std::string line = std::to_string(d);
       for (const double v : cases[d * ns].parameter_values) line += "," + format_value(v);
-      line += "," + (failed ? std::string() : format_value(acc)) + "," + std::to_string(failed);
+      line += "," + (weighted_failed ? std::string() : format_value(acc)) + "," + std::to_string(failed);
       table += line + "\n";
     }
     std::fputs(table.c_str(), stdout);

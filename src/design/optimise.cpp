@@ -389,6 +389,10 @@ DesignScore evaluate_design(const OptimiseSpec& spec, const Vessel& v, const Coe
   }
   for (std::size_t j = 0; j < ns; ++j) {
     if (err[j].empty()) continue;
+    // A sea state of weight 0 does not enter the weighted speed, so its failure does not fail the
+    // design (it did: a following-sea surf-riding state at weight 0 scored the baseline as failed
+    // and the "optimum" came out below it; session-23 probe).
+    if (spec.objective == ObjectiveKind::WeightedSpeed && spec.sea_states[j].weight == 0.0) continue;
     s.status = EvalStatus::Failed;
     double frac = 0;
     for (const double f : survived) frac += f;
@@ -406,7 +410,8 @@ DesignScore evaluate_design(const OptimiseSpec& spec, const Vessel& v, const Coe
     double wsum = 0;
     for (const auto& ss : spec.sea_states) wsum += ss.weight;
     double acc = 0;
-    for (std::size_t j = 0; j < ns; ++j) acc += spec.sea_states[j].weight / wsum * res[j].summary.velocity_mean;
+    for (std::size_t j = 0; j < ns; ++j)
+      if (spec.sea_states[j].weight != 0.0) acc += spec.sea_states[j].weight / wsum * res[j].summary.velocity_mean;
     s.objective = acc;
   }
   s.speed = s.objective;

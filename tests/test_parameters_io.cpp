@@ -443,3 +443,29 @@ TEST(ParameterFiles, AnArrayOfTablesIsNamedAsSuch) {
   EXPECT_NE(e.find(":1:1: [[hull]] is an array of tables; write the section as [hull]"), std::string::npos) << e;
   std::filesystem::remove(f);
 }
+
+// An output name of 251-255 bytes is valid, but NAME.tmp is not (NAME_MAX 255): the write failed
+// with "File name too long" after the work was done, e.g. a 40 s calibration (session-23 probe).
+// The temporary is then a short name in the same directory, and nothing is left beside the file.
+TEST(AtomicWrites, AnOutputNameAtTheFileSystemsLimitIsWritten) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("wavecat_long_name_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (std::size_t n : {250u, 252u, 255u}) {
+    const std::string path = (dir / std::string(n, 'n')).string();
+    ASSERT_NO_THROW(wavecat::write_file_atomically(path, "# wavecat test\n1,2\n", "--out")) << n;
+    std::ifstream f(path);
+    std::string first;
+    std::getline(f, first);
+    EXPECT_EQ(first, "# wavecat test") << n;
+    const std::string tmp = wavecat::temporary_path(path);
+    EXPECT_LE(fs::path(tmp).filename().string().size(), 255u) << tmp;
+    EXPECT_EQ(fs::path(tmp).parent_path(), dir);  // same file system: the rename is atomic
+  }
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file();
+  EXPECT_EQ(entries, 3u);  // the three outputs, no temporary
+  EXPECT_EQ(wavecat::temporary_path((dir / "short.csv").string()), (dir / "short.csv.tmp").string());
+  fs::remove_all(dir);
+}

@@ -442,6 +442,17 @@ std::FILE* open_output_file(const std::string& path, bool append) {
   return fd >= 0 ? stream_on_descriptor(fd) : std::fopen(path.c_str(), append ? "ab" : "wb");
 }
 
+std::string temporary_path(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string name = p.filename().string();
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  if (name.size() + 4 <= static_cast<std::size_t>(name_max)) return path + ".tmp";
+  static std::atomic<unsigned> counter{0};
+  return (p.parent_path() / (".wavecat-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp")).string();
+}
+
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {
   // Checked again at the end of the work: a sweep may have started writing the file since
   // (simulate's 20,000 s run renamed over a sweep that had begun meanwhile; session-13 review).
@@ -497,7 +508,7 @@ void write_in_place(const OutputTarget& target, const std::string& text, const s
 void write_file_atomically(const std::string& path, const std::string& text, const std::string& option) {
   const OutputTarget target = resolve_output(path, option, true, output_kind_of(first_line_of(text)));
   if (target.in_place) return write_in_place(target, text, where(path, option));
-  const std::string tmp = target.path + ".tmp";
+  const std::string tmp = temporary_path(target.path);
   const TempFileGuard guard(tmp);
   write_temporary(tmp, text, where(path, option));
   commit_temporary(tmp, target, option);
@@ -514,7 +525,7 @@ void write_files_atomically(const std::vector<FileToWrite>& files) {
   };
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (targets[i].in_place) continue;
-    temps[i] = targets[i].path + ".tmp";
+    temps[i] = temporary_path(targets[i].path);
     try {
       write_temporary(temps[i], files[i].text, where(files[i].path, files[i].option));
     } catch (...) {

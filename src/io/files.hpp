@@ -96,7 +96,14 @@ class StdioStreamBuf : public std::streambuf {
   std::FILE* f_;
 };
 
-/// Writes text to path.tmp and renames it over path (an existing wavecat output must be of the
+/// The temporary a whole-file output is written to before its rename: PATH.tmp beside it, or,
+/// when that name would exceed the directory's longest file name (NAME_MAX, 255 bytes on Linux
+/// file systems) while PATH itself fits, a short ".wavecat-PID-N.tmp" in the same directory
+/// (a valid 251-254-byte --out name failed with "File name too long" after all the work, e.g.
+/// a 40 s calibration; session-23 probe).
+std::string temporary_path(const std::string& path);
+
+/// Writes text to temporary_path(path) and renames it over path (an existing wavecat output must be of the
 /// text's own kind, output_kind_of its first line) (resolve_output: links followed, devices,
 /// FIFOs and descriptors written in place, an existing file's mode and owner kept); removes the
 /// temporary and throws std::runtime_error "OPTION PATH: cannot write file (...)" on any failure.

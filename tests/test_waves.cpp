@@ -496,12 +496,23 @@ TEST(RegularWave, InvalidInputThrowsNamingTheField) {
   s.x_crest0 = nan;
   expect_throw_naming(s, "wave.x_crest0");
 
-  // The message quotes the breaking limit, e.g. "... 0.142*tanh(kh)*lambda = 1.136] m".
-  try {
-    RegularWave w(spec(-1.0, 8.0, 10.0));
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("1.136"), std::string::npos) << e.what();
-  }
+  // The message quotes the breaking limit to 6 digits, and the value it prints is itself
+  // accepted: at 8 m in 10 m of water the limit is 1.1359997 m, printed "= 1.136", which was
+  // refused until session 23 (probe).
+  auto quoted_limit = [](const WaveSpec& w) {
+    try {
+      RegularWave r(w);
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      const auto p = m.rfind("= "), q = m.rfind(']');
+      if (p != std::string::npos && q != std::string::npos && q > p) return std::stod(m.substr(p + 2, q - p - 2));
+    }
+    return std::nan("");
+  };
+  const double quoted = quoted_limit(spec(-1.0, 8.0, 10.0));
+  EXPECT_EQ(quoted, 1.136);
+  EXPECT_NO_THROW(RegularWave(spec(quoted, 8.0, 10.0)));
+  expect_throw_naming(spec(1.1360012, 8.0, 10.0), "wave.height");  // 1e-6 above: refused
   // Breaking limit is inclusive and depends on depth through tanh(kh).
   EXPECT_NO_THROW(RegularWave(spec(0.142 * 8.0, 8.0, 1000.0)));  // tanh(kh) == 1 exactly
   const double k = 2 * kPi / 100.0, lim = 0.142 * std::tanh(k * 3.0) * 100.0;
@@ -518,6 +529,11 @@ TEST(RegularWave, Stokes5RejectsHeightsWhereTheSeriesIsInvalid) {
     RegularWave w(spec(1.0, 100.0, 2.0, WaveTheory::Stokes5));
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("Stokes5"), std::string::npos) << e.what();
+    // The largest usable height it quotes (rounded down) is accepted.
+    const std::string m = e.what();
+    const auto p = m.find("in [0, "), q = m.find("] m", p);
+    ASSERT_NE(p, std::string::npos) << m;
+    EXPECT_NO_THROW(RegularWave(spec(std::stod(m.substr(p + 7, q - p - 7)), 100.0, 2.0, WaveTheory::Stokes5))) << m;
   }
   // Just inside the quoted limit is accepted: H <= (kh)^3 / k = 0.0315 m here.
   const double k = 2 * kPi / 100.0, hmax = std::pow(k * 2.0, 3) / k;

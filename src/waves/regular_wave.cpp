@@ -44,6 +44,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace wavecat {
@@ -63,6 +64,18 @@ std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+/// An upper bound as num() prints it, rounded down where num() rounds up, for a limit that is
+/// exact (the Stokes series' validity): the printed limit must itself be accepted (session-23
+/// probe: "must be in [0, 0.0757986]" refused 0.0757986).
+std::string num_at_most(double v) {
+  const std::string s = num(v);
+  if (!(v > 0.0) || !std::isfinite(v) || !(std::strtod(s.c_str(), nullptr) > v)) return s;
+  const double unit = std::pow(10.0, std::floor(std::log10(v)) - 5.0);  // the 6th digit
+  double d = std::floor(v / unit) * unit;
+  for (int i = 0; i < 3 && std::strtod(num(d).c_str(), nullptr) > v; ++i) d -= unit;
+  return num(d);
 }
 
 [[noreturn]] void fail(const std::string& msg) { throw std::invalid_argument(msg); }
@@ -212,7 +225,11 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
   const double om = -std::expm1(-2.0 * kh);
   const double tanh_kh = om / (1.0 + q_);
   const double h_break = kBreakingSteepness * tanh_kh * s.wavelength;
-  if (!std::isfinite(H) || H < 0.0 || H > h_break)
+  // Accepted up to the limit as the message prints it (6 digits, a relative 1e-6 at most above
+  // it): `--wave-height 1.136 --wavelength 8` was refused by "in [0, ... = 1.136]", the limit
+  // being 1.1359997 m, and 0.568 at 4 m by "= 0.568" (session-23 probe). The 0.142 of the
+  // criterion is itself known to three digits.
+  if (!std::isfinite(H) || H < 0.0 || H > h_break * (1.0 + 1e-6))
     fail("wave.height = " + format_shortest(H) + ": must be a finite number in [0, 0.142*tanh(kh)*lambda = " +
          num(h_break) + "] m");
 
@@ -245,7 +262,7 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
       const double mid = 0.5 * (lo + hi);
       (f.usable(0.5 * k_ * mid, kh) ? lo : hi) = mid;
     }
-    fail("wave.height = " + format_shortest(H) + ": must be in [0, " + num(lo) +
+    fail("wave.height = " + format_shortest(H) + ": must be in [0, " + num_at_most(lo) +
          "] m for theory Stokes5 at this depth and wavelength (5th-order series invalid: "
          "Stokes-Ursell number kH/(2(kh)^3) above 0.5 or crest-to-trough profile not monotone); "
          "use a smaller height or theory Airy");

@@ -112,6 +112,11 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
       {ok + "--tow-speed ''", "--tow-speed: no value given"},
       {ok + "--depth 0.5", "water depth = 0.5 m: must exceed 1.158 m"},
       {ok + "--set foil1.x=0.5 --set foil1.x=0.6", "--set foil1.x: given twice"},
+      // Session-23 probe: CLI11's own conversion took hexadecimal ("0x10" ran a 16 m forecast);
+      // the options now have the grammar of --set and the value lists.
+      {"--wave-height 0.1 --wavelength 0x10", "--wavelength: '0x10' is not a finite decimal number"},
+      {"--wave-height 0x0.4p0 --wavelength 8", "--wave-height: '0x0.4p0' is not a finite decimal number"},
+      {ok + "--depth 1e400", "--depth: '1e400' is not a finite decimal number"},
   };
   for (const Case& c : cases) {
     const Result r = wavecat("forecast " + c.args + " --json");
@@ -124,6 +129,16 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
     EXPECT_EQ(r.out, "");
   }
   std::remove(malformed.c_str());
+  // Blanks around a number are ignored on both sides (a leading one was accepted and a trailing
+  // one refused), and integers take decimal digits only.
+  const Result lead = wavecat("forecast --no-band --json --wave-height 0.25 --wavelength ' 8' --duration 30");
+  const Result trail = wavecat("forecast --no-band --json --wave-height 0.25 --wavelength '8 ' --duration 30");
+  ASSERT_EQ(lead.status, 0) << lead.err;
+  ASSERT_EQ(trail.status, 0) << trail.err;
+  EXPECT_EQ(nlohmann::json::parse(lead.out)["velocity_mean_mps"], nlohmann::json::parse(trail.out)["velocity_mean_mps"]);
+  const Result hex = wavecat("sweep --wave-height 0.25 --wavelength 8 --threads 0x10 --out " + temp_path("hex.csv"));
+  EXPECT_EQ(hex.status, 2);
+  EXPECT_NE(hex.err.find("--threads: '0x10' is not a decimal integer"), std::string::npos) << hex.err;
 }
 
 // Reference: the session-20 review of the other commands' bad input. Each case fails at once,
@@ -617,10 +632,10 @@ TEST(Cli, ErrorsNameTheCommandTheKindOfValueAndTheExactValue) {
   EXPECT_EQ(r.status, 0) << r.err;
   r = wavecat("sweep --wave-height 0.2 --wavelength 8 --threads 1e3 --out " + quote(temp_path("never.csv")));
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--threads = 1e3: not an integer"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--threads: '1e3' is not a decimal integer"), std::string::npos) << r.err;
   r = wavecat("forecast --wave-height 0.2 --wavelength 8 --dt abc");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("--dt = abc: not a number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--dt: 'abc' is not a finite decimal number"), std::string::npos) << r.err;
   r = wavecat("forecast --wave-height 0.2 --wavelength 8 --tow-speed 10.0000001");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--tow-speed = 10.0000001: must be in [-5, 10] m/s"), std::string::npos) << r.err;

@@ -481,9 +481,39 @@ int run_cli(int argc, char** argv) {
   // `--wave-height ""` ran a still-water forecast.
   const CLI::Validator non_empty(
       [](std::string& v) { return v.empty() ? std::string("no value given") : std::string(); }, "", "NONEMPTY");
+  // One number grammar for every option, as for --set and the value lists (parse_number:
+  // decimal, blanks around it ignored): CLI11's own conversion took hexadecimal ("--wavelength
+  // 0x10" ran a 16 m forecast, "--threads 0x10" 16 threads) and a leading but not a trailing
+  // blank (session-23 probe). Integers: decimal digits with an optional sign.
+  const CLI::Validator decimal_number(
+      [](std::string& v) {
+        const std::size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+        const std::string t = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+        if (t.empty()) return std::string();  // left to NONEMPTY
+        if (!parse_number(t)) return "'" + printable(t.substr(0, 40)) + (t.size() > 40 ? "...": "") + "' is not a finite decimal number";
+        v = t;
+        return std::string();
+      },
+      "", "DECIMAL");
+  const CLI::Validator decimal_integer(
+      [](std::string& v) {
+        const std::size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+        const std::string t = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+        if (t.empty()) return std::string();
+        const std::size_t d = (t[0] == '+' || t[0] == '-') ? 1 : 0;
+        if (d == t.size() || t.find_first_not_of("0123456789", d) != std::string::npos)
+          return "'" + printable(t.substr(0, 40)) + (t.size() > 40 ? "..." : "") + "' is not a decimal integer";
+        v = t;
+        return std::string();
+      },
+      "", "DECIMAL_INTEGER");
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    for (CLI::Option* opt : sub->get_options())
+    for (CLI::Option* opt : sub->get_options()) {
       if (opt->get_expected_min() > 0) opt->check(non_empty);
+      const std::string t = opt->get_type_name();
+      if (t == "FLOAT") opt->transform(decimal_number);
+      else if (t == "INT" || t == "UINT") opt->transform(decimal_integer);
+    }
 
   app.set_version_flag("--version", std::string("wavecat ") + WAVECAT_VERSION);
 

@@ -1205,3 +1205,23 @@ TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
   const Result ok = wavecat("forecast --no-band --wave-height 0.25 --wavelength 8");
   EXPECT_EQ(ok.out.find("do not balance"), std::string::npos) << ok.out;
 }
+
+// Error messages quote the offending input cut to 60 bytes: a 50 MB weight field of a sea-states
+// file made a 50 MB "one-line" error, and a 100 kB --set value a 100 kB one (session-23 probe).
+TEST(Cli, ErrorsQuoteLongInputShortened) {
+  const std::string junk = std::string(100000, '9') + "x";
+  const std::string seas = temp_path("long_weight.csv");
+  { std::ofstream(seas) << "wave_height_m,wavelength_m,heading,weight\n0.25,8,head," << junk << "\n"; }
+  for (const std::string& args : {"sweep --sea-states " + quote(seas) + " --out " + quote(temp_path("lw.csv")),
+                                  "forecast --wave-height 0.25 --wavelength 8 --set foil1.stiffness=" + junk,
+                                  "forecast --wave-height 0.25 --wavelength 8 --set " + std::string(100000, 'a') + "=1",
+                                  "sweep --wave-height 0.25," + junk + " --wavelength 8 --out " + quote(temp_path("lw2.csv"))}) {
+    const Result r = wavecat(args);
+    SCOPED_TRACE(args.substr(0, 80));
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(lines_of(r.err).size(), 1u);
+    EXPECT_LT(r.err.size(), 400u);
+    EXPECT_NE(r.err.find("..."), std::string::npos) << r.err;
+  }
+  std::remove(seas.c_str());
+}

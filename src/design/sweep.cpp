@@ -47,7 +47,7 @@ double number_or_throw(std::string_view field, std::string_view whole, const std
                        const std::string& allowed) {
   const auto x = parse_number(field);
   if (!x)
-    throw std::invalid_argument(option + " '" + std::string(whole) + "': '" + std::string(trim(field)) +
+    throw std::invalid_argument(option + " '" + excerpt(whole) + "': '" + excerpt(trim(field)) +
                                 "' is not a finite number" + (allowed.empty() ? "" : " (allowed: " + allowed + ")"));
   return *x;
 }
@@ -188,7 +188,7 @@ std::vector<SeaState> read_sea_states(const std::string& path) {
     double* dst[] = {&s.wave_height, &s.wavelength, nullptr, &s.weight};
     for (int i : {0, 1, 3}) {
       const auto x = parse_number(parts[i]);
-      if (!x) fail(std::string(names[i]) + " '" + std::string(trim(parts[i])) + "' is not a finite number");
+      if (!x) fail(std::string(names[i]) + " '" + excerpt(trim(parts[i])) + "' is not a finite number");
       *dst[i] = *x;
     }
     const std::string_view h = trim(parts[2]);

@@ -20,4 +20,10 @@ std::string format_shortest(double x) {
   return b;
 }
 
+std::string excerpt(std::string_view text) {
+  constexpr std::size_t kMax = 60;
+  if (text.size() <= kMax) return std::string(text);
+  return std::string(text.substr(0, kMax - 3)) + "...";
+}
+
 }  // namespace wavecat

@@ -1,5 +1,7 @@
 #include "vessel/parameters.hpp"
 
+#include "io/format.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -156,10 +158,10 @@ void apply_assignment(std::string_view a, Vessel& v, Coefficients& c) {
   if (name.empty()) throw std::invalid_argument("--set " + std::string(a) + ": no parameter name before '=' (NAME=VALUE)");
   const ParamInfo* p = find_parameter(name);
   if (!p)
-    throw std::invalid_argument("--set " + name + ": unknown parameter (see `wavecat params`)");
+    throw std::invalid_argument("--set " + excerpt(name) + ": unknown parameter (see `wavecat params`)");
   const auto x = parse_number(a.substr(eq + 1));
   if (!x)
-    throw std::invalid_argument(name + " = '" + std::string(a.substr(eq + 1)) +
+    throw std::invalid_argument(name + " = '" + excerpt(a.substr(eq + 1)) +
                                 "': not a number; allowed range [" + fmt(p->min) + ", " +
                                 fmt(p->max) + "]" + (p->unit == "-" ? std::string(" (dimensionless)") : " " + p->unit));
   set_parameter(*p, *x, v, c);

@@ -1225,3 +1225,25 @@ TEST(Cli, ErrorsQuoteLongInputShortened) {
   }
   std::remove(seas.c_str());
 }
+
+// A coefficients file without a covariance ([sigma], [correlation]; e.g. from `calibrate --fit
+// tank`) gives no band, and the forecast says so instead of dropping the band line without a
+// word (session-23 probe; `sweep --band` refuses such a file).
+TEST(Cli, AForecastWithoutACovarianceSaysItHasNoBand) {
+  std::string text = read_file(std::string(WAVECAT_SOURCE_ROOT) + "/calibration/coefficients.toml");
+  for (const std::string section : {"\n[sigma]\n", "\n[correlation]\n"}) {  // the tables, not comments
+    const auto b = text.find(section);
+    ASSERT_NE(b, std::string::npos) << section;
+    const auto e = text.find("\n[", b + 1);
+    text.erase(b + 1, e == std::string::npos ? std::string::npos : e - b);
+  }
+  const std::string path = temp_path("no_covariance.toml");
+  std::ofstream(path) << text;
+  const Result r = wavecat("forecast --wave-height 0.25 --wavelength 8 --json --coefficients " + quote(path));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["velocity_std_mps"].is_null());
+  EXPECT_NE(r.err.find("no +-1 sigma band: " + path + " has no coefficient covariance"), std::string::npos) << r.err;
+  const Result shipped = wavecat("forecast --wave-height 0.25 --wavelength 8 --json");
+  EXPECT_EQ(shipped.err, "");  // the shipped file has one: no note
+  std::remove(path.c_str());
+}

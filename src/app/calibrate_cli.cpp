@@ -503,7 +503,13 @@ std::optional<double> forecast_velocity_std(const CaseSpec& cs, const std::strin
   const std::optional<std::string> cf = coefficients_file_in_use(coefficients_file);
   if (!cf) return std::nullopt;
   const auto cov = load_coefficient_covariance(*cf);  // malformed tables: an error
-  if (!cov || cov->names.empty()) return std::nullopt;
+  if (!cov || cov->names.empty()) {
+    // Said, not silently dropped (a file from `calibrate --fit tank` has an empty [sigma]; the
+    // table lost its band line without a word, while `sweep --band` refuses such a file; probe).
+    std::fprintf(stderr, "wavecat forecast: note: no +-1 sigma band: %s has no coefficient covariance ([sigma] and "
+                         "[correlation]), so velocity_std_mps is null\n", cf->c_str());
+    return std::nullopt;
+  }
   try {
     return velocity_uncertainty(cs, *cov).sigma;
   } catch (const std::exception& e) {

@@ -139,6 +139,12 @@ TEST(Cli, BadInputsExitNonZeroWithOneStderrLineNamingTheField) {
   const Result hex = wavecat("sweep --wave-height 0.25 --wavelength 8 --threads 0x10 --out " + temp_path("hex.csv"));
   EXPECT_EQ(hex.status, 2);
   EXPECT_NE(hex.err.find("--threads: '0x10' is not a decimal integer"), std::string::npos) << hex.err;
+  // A leading zero is decimal, not octal (CLI11 read "010" as 8 and refused "08"; review).
+  const Result octal = wavecat("optimise --wave-height 0.25 --wavelength 8 --vary foil1.x=0.3:0.6 --max-evals 3 --seed 010 --json");
+  ASSERT_EQ(octal.status, 0) << octal.err;
+  EXPECT_EQ(nlohmann::json::parse(octal.out)["seed"], 10);
+  const Result eight = wavecat("sweep --wave-height 0.25 --wavelength 8 --duration 30 --threads 08 --out " + temp_path("eight.csv"));
+  EXPECT_EQ(eight.status, 0) << eight.err;
 }
 
 // Reference: the session-20 review of the other commands' bad input. Each case fails at once,
@@ -1206,24 +1212,33 @@ TEST(Cli, AnUnderResolvedRunWarnsThatItsMeansDoNotBalance) {
   EXPECT_EQ(ok.out.find("do not balance"), std::string::npos) << ok.out;
 }
 
-// Error messages quote the offending input cut to 60 bytes: a 50 MB weight field of a sea-states
-// file made a 50 MB "one-line" error, and a 100 kB --set value a 100 kB one (session-23 probe).
+// Error messages quote the offending input cut short: a 50 MB weight field of a sea-states file
+// made a 50 MB "one-line" error, and a 100 kB --set value a 100 kB one (session-23 probe); the
+// quotes are cut to 60 bytes where they are made and every message at 600 bytes where it is
+// printed (a 1 MB heading field, a 100 kB --seed or --heading; review).
 TEST(Cli, ErrorsQuoteLongInputShortened) {
-  const std::string junk = std::string(100000, '9') + "x";
-  const std::string seas = temp_path("long_weight.csv");
+  const std::string junk = std::string(100000, '9') + "x", nines = std::string(100000, '9');
+  const std::string seas = temp_path("long_weight.csv"), heads = temp_path("long_heading.csv");
   { std::ofstream(seas) << "wave_height_m,wavelength_m,heading,weight\n0.25,8,head," << junk << "\n"; }
+  { std::ofstream(heads) << "wave_height_m,wavelength_m,heading,weight\n0.25,8," << std::string(1000000, 'h') << ",1\n"; }
+  const std::string w = "--wave-height 0.25 --wavelength 8 ";
   for (const std::string& args : {"sweep --sea-states " + quote(seas) + " --out " + quote(temp_path("lw.csv")),
-                                  "forecast --wave-height 0.25 --wavelength 8 --set foil1.stiffness=" + junk,
-                                  "forecast --wave-height 0.25 --wavelength 8 --set " + std::string(100000, 'a') + "=1",
+                                  "sweep --sea-states " + quote(heads) + " --out " + quote(temp_path("lh.csv")),
+                                  "forecast " + w + "--set foil1.stiffness=" + junk,
+                                  "forecast " + w + "--set " + std::string(100000, 'a') + "=1",
+                                  "forecast " + w + "--set " + nines,
+                                  "forecast " + w + "--heading " + std::string(100000, 'x'),
+                                  "optimise " + w + "--vary foil1.x=0.3:0.6 --seed " + nines,
                                   "sweep --wave-height 0.25," + junk + " --wavelength 8 --out " + quote(temp_path("lw2.csv"))}) {
     const Result r = wavecat(args);
     SCOPED_TRACE(args.substr(0, 80));
-    EXPECT_EQ(r.status, 1);
+    EXPECT_GT(r.status, 0);
     EXPECT_EQ(lines_of(r.err).size(), 1u);
-    EXPECT_LT(r.err.size(), 400u);
+    EXPECT_LT(r.err.size(), 700u);
     EXPECT_NE(r.err.find("..."), std::string::npos) << r.err;
   }
   std::remove(seas.c_str());
+  std::remove(heads.c_str());
 }
 
 // A coefficients file without a covariance ([sigma], [correlation]; e.g. from `calibrate --fit

@@ -533,4 +533,9 @@ TEST(Optimise, AFailedSeaStateOfWeightZeroDoesNotFailTheDesign) {
   cs.wave.wavelength = 8.0;
   EXPECT_EQ(r.baseline.objective, forecast(cs).summary.velocity_mean);
   EXPECT_GE(r.best.objective, r.baseline.objective);
+  // The failure is kept, for the report, and does not make the design "not steady" (review).
+  ASSERT_EQ(r.best.ignored_failures.size(), 2u);
+  EXPECT_EQ(r.best.ignored_failures[0], "");
+  EXPECT_NE(r.best.ignored_failures[1].find("the waves stopped passing the boat"), std::string::npos);
+  EXPECT_EQ(all_steady(r.best), r.best.results[0].summary.steady);  // the weighted state decides
 }

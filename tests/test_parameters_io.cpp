@@ -467,5 +467,9 @@ TEST(AtomicWrites, AnOutputNameAtTheFileSystemsLimitIsWritten) {
   for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file();
   EXPECT_EQ(entries, 3u);  // the three outputs, no temporary
   EXPECT_EQ(wavecat::temporary_path((dir / "short.csv").string()), (dir / "short.csv.tmp").string());
+  // A name that does not fit at all is refused before any work (it failed after the run, at the
+  // write, once the temporary had a short name; review).
+  EXPECT_THROW(wavecat::resolve_output((dir / std::string(256, 'n')).string(), "--out", true, wavecat::OutputKind::Table),
+               std::runtime_error);
   fs::remove_all(dir);
 }

@@ -510,10 +510,10 @@ TEST(SweepCli, BadVaryIsOneLineNamingTheOption) {
     std::string vary, expect;
   } bads[] = {
       {"nosuch.param=1,2", "nosuch.param"},
-      {"foil1.stiffness=100,6000", "[1, 5000]"},
+      {"foil1.stiffness=100,6000", "[0.001, 5000]"},
       {"foil1.stiffness=0:100:0", "STEP"},
       {"foil1.stiffness=100:0:10", "START"},
-      {"foil1.stiffness=-1:10:1", "[1, 5000]"},
+      {"foil1.stiffness=-1:10:1", "[0.001, 5000]"},
       {"foil1.stiffness=1:x:1", "not a finite number"},
       {"foil1.stiffness", "NAME="},
       {"foil1.stiffness=1,2 --vary foil1.stiffness=3", "more than once"},

@@ -512,7 +512,11 @@ TEST(RegularWave, InvalidInputThrowsNamingTheField) {
   const double quoted = quoted_limit(spec(-1.0, 8.0, 10.0));
   EXPECT_EQ(quoted, 1.136);
   EXPECT_NO_THROW(RegularWave(spec(quoted, 8.0, 10.0)));
-  expect_throw_naming(spec(1.1360012, 8.0, 10.0), "wave.height");  // 1e-6 above: refused
+  expect_throw_naming(spec(1.1360012, 8.0, 10.0), "wave.height");  // above the printed limit
+  // Where 6 digits round up by nearly 5e-6 (review): 9.515 m in 10 m of water, printed 1.35113.
+  const double quoted2 = quoted_limit(spec(-1.0, 9.515, 10.0));
+  EXPECT_EQ(quoted2, 1.35113);
+  EXPECT_NO_THROW(RegularWave(spec(quoted2, 9.515, 10.0)));
   // Breaking limit is inclusive and depends on depth through tanh(kh).
   EXPECT_NO_THROW(RegularWave(spec(0.142 * 8.0, 8.0, 1000.0)));  // tanh(kh) == 1 exactly
   const double k = 2 * kPi / 100.0, lim = 0.142 * std::tanh(k * 3.0) * 100.0;

@@ -1,5 +1,6 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
@@ -432,6 +433,17 @@ void require_distinct_files(CLI::App* sub) {
 
 /// The error text with control characters and bytes that are not UTF-8 text shown as \xNN, so a
 /// binary file's contents quoted in a message do not reach the terminal raw.
+std::string printable(const std::string& s);
+
+/// An error message as printed: printable, and cut at 600 bytes (messages quote the input; most
+/// sites cut their quote with excerpt(), and this bounds the rest: a 100 kB --seed, heading or
+/// CLI11 conversion error was echoed whole; review, session 23).
+std::string bounded(const std::string& s) {
+  constexpr std::size_t kMax = 600;
+  const std::string p = printable(s.size() > 4 * kMax ? s.substr(0, 4 * kMax) : s);
+  return p.size() > kMax ? p.substr(0, kMax - 3) + "..." : p;
+}
+
 std::string printable(const std::string& s) {
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -503,7 +515,11 @@ int run_cli(int argc, char** argv) {
         const std::size_t d = (t[0] == '+' || t[0] == '-') ? 1 : 0;
         if (d == t.size() || t.find_first_not_of("0123456789", d) != std::string::npos)
           return "'" + printable(t.substr(0, 40)) + (t.size() > 40 ? "..." : "") + "' is not a decimal integer";
-        v = t;
+        // Handed on without leading zeros: CLI11 reads a leading 0 as octal ("--max-evals 010"
+        // ran 8 evaluations, "--threads 08" was "not an integer"; review). The range is left to
+        // the option's own check (a uint64 --seed names its range).
+        const std::size_t nz = std::min(t.find_first_not_of('0', d), t.size() - 1);
+        v = (t[0] == '-' ? "-" : "") + t.substr(nz);
         return std::string();
       },
       "", "DECIMAL_INTEGER");
@@ -527,7 +543,7 @@ int run_cli(int argc, char** argv) {
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
     if (!known) {
-      std::cerr << "wavecat: error: unknown command '" << printable(argv[1]) << "': one of " << names
+      std::cerr << "wavecat: error: unknown command '" << bounded(argv[1]) << "': one of " << names
                 << " (wavecat --help)\n";
       return 2;
     }
@@ -556,7 +572,7 @@ int run_cli(int argc, char** argv) {
         }
       msg += ": not " + kind + " (wavecat COMMAND --help lists each option and its default)";
     }
-    std::cerr << "wavecat: error: " << printable(msg) << "\n";
+    std::cerr << "wavecat: error: " << bounded(msg) << "\n";
     return 2;
   } catch (const CLI::ParseError& e) {
     std::string msg = e.what();
@@ -581,7 +597,7 @@ int run_cli(int argc, char** argv) {
             break;
           }
       }
-    std::cerr << "wavecat: error: " << printable(msg) << "\n";
+    std::cerr << "wavecat: error: " << bounded(msg) << "\n";
     return 2;
   }
   // What a command printed must have reached standard output: `forecast --json > /dev/full`
@@ -609,12 +625,12 @@ int run_cli(int argc, char** argv) {
     for (CLI::App* sub : app.get_subcommands()) require_distinct_files(sub);
     return checked_stdout(dispatch());
   } catch (const SimulationDiverged& e) {
-    std::cerr << "wavecat: error: " << printable(e.what()) << "\n";
+    std::cerr << "wavecat: error: " << bounded(e.what()) << "\n";
     return 3;
   } catch (const std::exception& e) {
     // The wave model names its own field (wave.height); at the command line it is --wave-height
     // (every command; forecast and simulate build the wave early, make_case; design/sweep.hpp).
-    std::cerr << "wavecat: error: " << printable(name_wave_input(e.what(), SeaState{})) << "\n";
+    std::cerr << "wavecat: error: " << bounded(name_wave_input(e.what(), SeaState{})) << "\n";
     return 1;
   }
 }

@@ -350,9 +350,13 @@ int cmd_optimise(const OptimiseOptions& o) {
       nlohmann::ordered_json arr = nlohmann::ordered_json::array();
       for (std::size_t k = 0; k < spec.sea_states.size() && k < r.best.results.size(); ++k) {
         const auto& s = spec.sea_states[k];
-        arr.push_back({{"wave_height_m", s.wave_height}, {"wavelength_m", s.wavelength},
-                       {"heading", heading_name(s.heading)}, {"weight", s.weight},
-                       {"velocity_mean_mps", r.best.results[k].summary.velocity_mean}});
+        const bool failed = k < r.best.ignored_failures.size() && !r.best.ignored_failures[k].empty();
+        nlohmann::ordered_json e = {{"wave_height_m", s.wave_height}, {"wavelength_m", s.wavelength},
+                                    {"heading", heading_name(s.heading)}, {"weight", s.weight},
+                                    {"velocity_mean_mps", failed ? nlohmann::ordered_json(nullptr)
+                                                                 : nlohmann::ordered_json(r.best.results[k].summary.velocity_mean)}};
+        if (failed) e["error"] = r.best.ignored_failures[k];  // weight 0: no part in the objective
+        arr.push_back(e);
       }
       j["sea_states"] = arr;
     }
@@ -381,6 +385,10 @@ int cmd_optimise(const OptimiseOptions& o) {
       if (base_ok)
         std::printf(" (%+.2f %%)", 100.0 * (r.best.objective - r.baseline.objective) / std::abs(r.baseline.objective));
       std::printf("  %s%s\n", values_text(spec, r.best_x).c_str(), best_steady ? "" : "  (NOT steady)");
+      for (std::size_t k = 0; k < r.best.ignored_failures.size(); ++k)
+        if (!r.best.ignored_failures[k].empty())
+          std::printf("             sea state %zu (weight 0, not in the objective) failed: %s\n", k + 1,
+                      r.best.ignored_failures[k].c_str());
     } else {
       std::printf("  optimum    none: no evaluation was feasible and simulated\n");
     }

@@ -392,7 +392,11 @@ DesignScore evaluate_design(const OptimiseSpec& spec, const Vessel& v, const Coe
     // A sea state of weight 0 does not enter the weighted speed, so its failure does not fail the
     // design (it did: a following-sea surf-riding state at weight 0 scored the baseline as failed
     // and the "optimum" came out below it; session-23 probe).
-    if (spec.objective == ObjectiveKind::WeightedSpeed && spec.sea_states[j].weight == 0.0) continue;
+    if (spec.objective == ObjectiveKind::WeightedSpeed && spec.sea_states[j].weight == 0.0) {
+      s.ignored_failures.resize(ns);
+      s.ignored_failures[j] = err[j];
+      continue;
+    }
     s.status = EvalStatus::Failed;
     double frac = 0;
     for (const double f : survived) frac += f;
@@ -502,8 +506,9 @@ OptimiseResult optimise(const OptimiseSpec& spec, const std::function<void(const
 
 bool all_steady(const DesignScore& s) {
   if (s.status != EvalStatus::Ok) return false;
-  for (const auto& r : s.results)
-    if (!r.summary.steady) return false;
+  for (std::size_t k = 0; k < s.results.size(); ++k)
+    if (!s.results[k].summary.steady && !(k < s.ignored_failures.size() && !s.ignored_failures[k].empty()))
+      return false;
   return true;
 }
 

@@ -114,6 +114,9 @@ struct DesignScore {
   std::string note;       ///< why it is infeasible / failed; empty when ok
   std::vector<ConstraintValue> constraints;
   std::vector<ForecastResult> results;  ///< one per sea state (mean-speed: one); ok only
+  /// Why a sea state of weight 0 failed ("" where it did not): such a failure leaves the design
+  /// ok (the state has no part in the objective), its results entry empty.
+  std::vector<std::string> ignored_failures;
 };
 
 /// Sets the variables (display units) on the base vessel / coefficients. Throws
@@ -121,7 +124,8 @@ struct DesignScore {
 void apply_design(const OptimiseSpec& spec, const std::vector<double>& x, Vessel& v, Coefficients& c);
 
 /// True when the score is ok and every sea state's forecast reached a steady state (a run that
-/// did not is averaged over its last periods, a speed still changing).
+/// did not is averaged over its last periods, a speed still changing); failed sea states of
+/// weight 0 (DesignScore::ignored_failures) do not count.
 bool all_steady(const DesignScore& s);
 
 /// Scores one vessel (never throws for model failures; see the header comment).

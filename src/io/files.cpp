@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -376,6 +377,8 @@ OutputTarget resolve_output(const std::string& path, const std::string& option, 
   }
   struct stat st {};
   if (::stat(t.path.c_str(), &st) != 0) {  // a new file: only its directory must be there
+    if (errno == ENAMETOOLONG)  // refused now, not after the work (temporary_path; review)
+      throw std::runtime_error(where(path, option) + ": cannot write file (File name too long)");
     require_output_directory(t.path, option);
     require_writable_directory(t.path, where(path, option));
     return t;
@@ -449,8 +452,17 @@ std::string temporary_path(const std::string& path) {
   long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
   if (name_max <= 0) name_max = 255;
   if (name.size() + 4 <= static_cast<std::size_t>(name_max)) return path + ".tmp";
+  // PID, a per-process counter and 64 random bits: two processes with the same PID (containers
+  // sharing the directory) do not pick the same name (review). No file is made here (mkstemp
+  // would leave one behind when the caller fails before writing it).
   static std::atomic<unsigned> counter{0};
-  return (p.parent_path() / (".wavecat-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp")).string();
+  static const unsigned long long salt = [] {
+    std::random_device rd;
+    return (static_cast<unsigned long long>(rd()) << 32) ^ rd();
+  }();
+  char tag[64];
+  std::snprintf(tag, sizeof tag, ".wavecat-%ld-%u-%016llx.tmp", static_cast<long>(::getpid()), counter++, salt);
+  return (p.parent_path() / tag).string();
 }
 
 void commit_temporary(const std::string& tmp, const OutputTarget& target, const std::string& option) {

@@ -98,7 +98,7 @@ class StdioStreamBuf : public std::streambuf {
 
 /// The temporary a whole-file output is written to before its rename: PATH.tmp beside it, or,
 /// when that name would exceed the directory's longest file name (NAME_MAX, 255 bytes on Linux
-/// file systems) while PATH itself fits, a short ".wavecat-PID-N.tmp" in the same directory
+/// file systems) while PATH itself fits, a short ".wavecat-PID-N-RANDOM.tmp" in the same directory
 /// (a valid 251-254-byte --out name failed with "File name too long" after all the work, e.g.
 /// a 40 s calibration; session-23 probe).
 std::string temporary_path(const std::string& path);

@@ -51,9 +51,10 @@ std::vector<ParamInfo> build_table() {
     add(p + "mass", "kg", 0.5, 500.0, which + ": mass of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].mass; });
     add(p + "displaced_volume", "m^3", 0.0, 1.0, which + ": water volume displaced by the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].displaced_volume; });
     add(p + "inertia", "kg m^2", 0.001, 100.0, which + ": pitch inertia of the pair about its own CG", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].inertia; });
-    // From 1 N m/rad: without a spring the foil has no rest angle and the static equilibrium
-    // fails ("needs a spring (> 0)"), which the range [0, 5000] listed as allowed (probe, session 23).
-    add(p + "stiffness", "N m/rad", 1.0, 5000.0, which + (i == 0 ? ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness, which follows foil1 wherever foil1.x puts it)" : ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness_stern, or coef.hinge_stiffness when that is 0; the multiplier follows foil2 wherever foil2.x puts it)"), [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
+    // From 0.001 N m/rad (any spring > 0): without one the foil has no rest angle and the static
+    // equilibrium fails ("needs a spring (> 0)"), which the range [0, 5000] listed as allowed
+    // (probe, session 23).
+    add(p + "stiffness", "N m/rad", 1e-3, 5000.0, which + (i == 0 ? ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness, which follows foil1 wherever foil1.x puts it)" : ": hinge spring stiffness of the pair (the model uses it times coef.hinge_stiffness_stern, or coef.hinge_stiffness when that is 0; the multiplier follows foil2 wherever foil2.x puts it)"), [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stiffness; });
     add(p + "neutral_angle", "deg", -30.0, 30.0, which + ": spring neutral angle relative to the hull (+ = nose down)", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].neutral_angle; }, kDeg);
     add(p + "damping", "N m s/rad", 0.0, 1000.0, which + ": hinge viscous damping of the pair", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].damping; });
     add(p + "stop_angle", "deg", 5.0, 80.0, which + ": |hinge angle| at which the stops engage", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].stop_angle; }, kDeg);

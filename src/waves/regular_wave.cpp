@@ -42,6 +42,7 @@
 #include "core/lanes4.hpp"
 #include "core/simd.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -225,11 +226,13 @@ RegularWave::RegularWave(const WaveSpec& spec) : spec_(spec) {
   const double om = -std::expm1(-2.0 * kh);
   const double tanh_kh = om / (1.0 + q_);
   const double h_break = kBreakingSteepness * tanh_kh * s.wavelength;
-  // Accepted up to the limit as the message prints it (6 digits, a relative 1e-6 at most above
-  // it): `--wave-height 1.136 --wavelength 8` was refused by "in [0, ... = 1.136]", the limit
-  // being 1.1359997 m, and 0.568 at 4 m by "= 0.568" (session-23 probe). The 0.142 of the
-  // criterion is itself known to three digits.
-  if (!std::isfinite(H) || H < 0.0 || H > h_break * (1.0 + 1e-6))
+  // Accepted up to the limit as the message prints it (6 digits: up to 5e-6 relative above it):
+  // `--wave-height 1.136 --wavelength 8` was refused by "in [0, ... = 1.136]", the limit being
+  // 1.1359997 m, and 0.568 at 4 m by "= 0.568" (session-23 probe; a first fix allowed 1e-6,
+  // which still refused 1.35113 at 9.515 m; review). The 0.142 of the criterion is itself known
+  // to three digits.
+  const double h_break_printed = std::strtod(num(h_break).c_str(), nullptr);
+  if (!std::isfinite(H) || H < 0.0 || H > std::max(h_break, h_break_printed))
     fail("wave.height = " + format_shortest(H) + ": must be a finite number in [0, 0.142*tanh(kh)*lambda = " +
          num(h_break) + "] m");
 

@@ -720,7 +720,7 @@ TEST(SweepCli, SeaStatesWeightedMeanSpeed) {
   const CliRun steep = run_wavecat("optimise --vary foil1.x=0.3:0.6 --sea-states steep.csv --max-evals 3", d);
   EXPECT_EQ(steep.rc, 1);
   EXPECT_TRUE(one_line(steep.err)) << steep.err;
-  EXPECT_NE(steep.err.find("steep.csv:4: wave.height = 5: must be"), std::string::npos) << steep.err;
+  EXPECT_NE(steep.err.find("steep.csv:4: wave_height_m = 5: must be"), std::string::npos) << steep.err;
 }
 
 // A failed sea state of weight 0 is counted in failed_sea_states but does not void the weighted

@@ -914,7 +914,12 @@ TEST(Cli, OutputsReplaceOnlyWavecatFilesOfTheirOwnKind) {
       {"simulate --wave-height 0.2 --wavelength 8 --duration 12 --out " + quote(coef), "is a wavecat coefficients file"},
       {"balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(vessel), "is a wavecat vessel file"},
       {"sweep --wave-height 0.2 --wavelength 8 --duration 20 --out " + quote(coef), "is a wavecat coefficients file"},
-      {opt + " --out-vessel " + quote(table), "is a wavecat table (CSV)"},
+      {opt + " --out-vessel " + quote(table), "is a wavecat time history (simulate)"},
+      // Session-23 probe: each command's CSV is its own kind (`balance --out` silently replaced
+      // a sweep's file, `sweep --out` a time history).
+      {"balance --wave-height 0.25 --wavelength 8 --speeds 0.5 --out " + quote(table), "is a wavecat time history (simulate), and this writes a force balance"},
+      {"sweep --wave-height 0.2 --wavelength 8 --duration 20 --out " + quote(table), "is a wavecat time history (simulate), and this writes a sweep table"},
+      {opt + " --history " + quote(table), "is a wavecat time history (simulate), and this writes a convergence history"},
       {opt + " --history " + quote(vessel), "is a wavecat vessel file"},
       {"calibrate --out " + quote(vessel) + " --report " + quote((d / "R.md").string()), "is a wavecat vessel file"},
   };

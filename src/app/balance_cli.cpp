@@ -64,7 +64,7 @@ int cmd_balance(const BalanceOptions& o) {
   if (o.threads < 0 || o.threads > 4096)
     throw std::invalid_argument("--threads = " + std::to_string(o.threads) + ": must be in [0, 4096] (0: hardware concurrency)");
   const std::vector<double> speeds = parse_value_list(o.speeds, "--speeds", "[-5, 10] m/s");
-  if (!o.out.empty()) resolve_output(o.out, "--out", true, OutputKind::Table);  // a missing directory, a directory, a read-only file: now
+  if (!o.out.empty()) resolve_output(o.out, "--out", true, OutputKind::Balance);  // a missing directory, a directory, a read-only file: now
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);  // a malformed table fails first
   // The sea state and vessel once, before the runs: a wave above the breaking limit is bad input
   // (exit 1), not a curve of failed points.

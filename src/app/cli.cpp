@@ -287,7 +287,7 @@ int cmd_simulate(const CaseOptions& o, const std::string& out_path) {
   if (out_path.empty()) throw std::invalid_argument("--out: a CSV file name is required");
   // Before the run: a missing directory, a directory or a read-only file is named now; a device
   // or FIFO (/dev/null, a pipe) is written in place, a link's target replaced (io/files.hpp).
-  const OutputTarget target = resolve_output(out_path, "--out", true, OutputKind::Table);
+  const OutputTarget target = resolve_output(out_path, "--out", true, OutputKind::Simulate);
   const std::string tmp = temporary_path(target.path);  // (regular files only)
   const RangeCheck range = check_calibration_range(cs, o.coefficients_file);
   std::optional<TempFileGuard> guard;  // an interrupted run (Ctrl-C, kill) leaves no .tmp behind

@@ -222,7 +222,7 @@ int cmd_optimise(const OptimiseOptions& o) {
   std::unique_ptr<CheckedLineWriter> hist;
   std::unique_ptr<OutputFileLock> hist_lock;  // one writer per history file (io/files.hpp)
   if (!o.history.empty()) {
-    resolve_output(o.history, "--history", true, OutputKind::Table);  // not over a file wavecat did not write (io/files.hpp)
+    resolve_output(o.history, "--history", true, OutputKind::History);  // not over a file wavecat did not write (io/files.hpp)
     hist_lock = std::make_unique<OutputFileLock>("--history", o.history);
     hist = std::make_unique<CheckedLineWriter>("--history", o.history, false, true);  // watchable
     hist->line("# wavecat optimise: " + command_summary(o, spec, vessel_path, coef_path));

@@ -233,9 +233,9 @@ int cmd_sweep(const SweepOptions& o) {
   // An existing file wavecat did not write (a mistyped --out naming the bundled data), a
   // directory, a directory this user cannot write in: refused before the lock creates anything.
   // (--resume vets the file itself just below, a torn first line "# wavec" included.)
-  const OutputTarget out_target = resolve_output(o.out, "--out", !o.resume, OutputKind::Table);
+  const OutputTarget out_target = resolve_output(o.out, "--out", !o.resume, OutputKind::Sweep);
   // Vetted before the sweep runs, so a bad --summary path does not surface after the work.
-  if (!o.summary.empty()) resolve_output(o.summary, "--summary", true, OutputKind::Table);
+  if (!o.summary.empty()) resolve_output(o.summary, "--summary", true, OutputKind::SweepSummary);
   if (o.resume && out_target.in_place)
     throw std::invalid_argument("--resume: --out " + o.out + " is not a regular file; resume needs the sweep's own CSV file");
   if (o.resume) {

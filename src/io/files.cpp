@@ -348,6 +348,11 @@ OutputKind output_kind_of(const std::string& first_line) {
   if (first_line.rfind("# Model coefficients fitted by `wavecat calibrate`", 0) == 0) return OutputKind::Coefficients;
   if (first_line.rfind("# Calibration report", 0) == 0) return OutputKind::Report;
   if (first_line.rfind("# wavecat optimise: best design", 0) == 0) return OutputKind::Vessel;
+  if (first_line.rfind("# wavecat optimise:", 0) == 0) return OutputKind::History;
+  if (first_line.rfind("# wavecat simulate:", 0) == 0) return OutputKind::Simulate;
+  if (first_line.rfind("# wavecat sweep summary:", 0) == 0) return OutputKind::SweepSummary;
+  if (first_line.rfind("# wavecat sweep:", 0) == 0) return OutputKind::Sweep;
+  if (first_line.rfind("# wavecat balance:", 0) == 0) return OutputKind::Balance;
   if (first_line.rfind("# wavecat ", 0) == 0) return OutputKind::Table;
   return OutputKind::Any;
 }
@@ -358,6 +363,11 @@ const char* output_kind_name(OutputKind k) {
     case OutputKind::Vessel: return "vessel file (optimise --out-vessel)";
     case OutputKind::Coefficients: return "coefficients file (calibrate)";
     case OutputKind::Report: return "calibration report";
+    case OutputKind::Simulate: return "time history (simulate)";
+    case OutputKind::Sweep: return "sweep table (sweep --out)";
+    case OutputKind::SweepSummary: return "sweep summary (sweep --summary)";
+    case OutputKind::Balance: return "force balance (balance --out)";
+    case OutputKind::History: return "convergence history (optimise --history)";
     case OutputKind::Any: break;
   }
   return "file";
@@ -391,6 +401,10 @@ OutputTarget resolve_output(const std::string& path, const std::string& option, 
   }
   if (::access(t.path.c_str(), W_OK) != 0)
     throw std::runtime_error(where(path, option) + ": cannot write file (" + std::strerror(errno) + ")");
+  // A file another process is writing is named as such first, whatever its kind (a running
+  // sweep's file given to simulate; with each command's CSV its own kind since session 23, the
+  // kind check below would otherwise answer first).
+  require_not_locked_elsewhere(t.path, where(path, option));
   // Only wavecat's own outputs are replaced: `--out data/reference/cfd_velocity.csv`, a vessel
   // file, the calibration declaration, a source file or the program itself were overwritten
   // without a word (session-13 audit).
@@ -415,7 +429,6 @@ OutputTarget resolve_output(const std::string& path, const std::string& option, 
                                ", and this writes a " + output_kind_name(kind) +
                                ": remove it or choose another name");
   }
-  require_not_locked_elsewhere(t.path, where(path, option));
   require_writable_directory(t.path, where(path, option));
   t.exists = true;
   t.mode = st.st_mode & 0777;  // not setuid/setgid bits onto a file someone else may own now

@@ -50,7 +50,10 @@ struct OutputTarget {
 /// balance, optimise --history, sweep --summary: "# wavecat CMD ..."), a vessel file written by
 /// `optimise --out-vessel` ("# wavecat optimise: best design ..."), a coefficients file or a
 /// calibration report (calibrate). Any: an empty file, or no expectation.
-enum class OutputKind { Any, Table, Vessel, Coefficients, Report };
+/// Table: a "# wavecat ..." CSV of no command below. Each command's CSV is its own kind, told by
+/// its first line, so one does not silently replace another (`balance --out` over a sweep's
+/// file; session-23 probe).
+enum class OutputKind { Any, Table, Vessel, Coefficients, Report, Simulate, Sweep, SweepSummary, Balance, History };
 /// The kind of the text whose first line is `first_line` (Any when it is not a wavecat output).
 OutputKind output_kind_of(const std::string& first_line);
 const char* output_kind_name(OutputKind k);  ///< "table (CSV)", "vessel file", ...

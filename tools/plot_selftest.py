@@ -265,6 +265,16 @@ def main():
         simulate_csv(p)
         expect_pngs(p, d, ["velocity", "thrust", "resistance", "heave", "pitch", "foil_angles"])
 
+        # All or nothing: with one figure's name taken by a directory, no figure of the set is
+        # written and no temporary is left (the first three PNGs stayed behind; session-23 probe).
+        half = os.path.join(d, "half")
+        os.makedirs(os.path.join(half, "sim_heave.png"))
+        r = run(p, "--out", half)
+        check(r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1,
+              "a figure name taken by a directory: exit 1, one line (got %d: %s)" % (r.returncode, r.stderr.strip()))
+        check(sorted(os.listdir(half)) == ["sim_heave.png"],
+              "a failed set leaves no figures or temporaries (found %s)" % sorted(os.listdir(half)))
+
         p = os.path.join(d, "sweep_map.csv")
         sweep_map_csv(p)
         expect_pngs(p, out, ["speed_map", "thrust_map", "resistance_map"], ["--out", out])

@@ -31,19 +31,19 @@ std::vector<ParamInfo> build_table() {
   add("hull.length", "m", 1.0, 20.0, "demihull length", [](Vessel& v, Coefficients&) -> double& { return v.hull.length; });
   add("hull.beam", "m", 0.1, 3.0, "demihull breadth", [](Vessel& v, Coefficients&) -> double& { return v.hull.beam; });
   add("hull.depth", "m", 0.1, 3.0, "demihull height, keel to deck", [](Vessel& v, Coefficients&) -> double& { return v.hull.depth; });
-  add("hull.design_draft", "m", 0.05, 2.0, "draft that defines the section shape", [](Vessel& v, Coefficients&) -> double& { return v.hull.design_draft; });
+  add("hull.design_draft", "m", 0.05, 2.0, "draft that defines the section shape; also below hull.depth", [](Vessel& v, Coefficients&) -> double& { return v.hull.design_draft; });
   add("hull.spacing", "m", 0.5, 10.0, "distance between demihull centrelines (no effect in the vertical-plane model)", [](Vessel& v, Coefficients&) -> double& { return v.hull.spacing; });
   add("hull.waterline_exponent", "-", 1.0, 8.0, "p in the waterline half-breadth (B/2)(1-|2x/L|^p)", [](Vessel& v, Coefficients&) -> double& { return v.hull.waterline_exponent; });
   add("hull.section_exponent", "-", 1.0, 8.0, "n in the section half-breadth (B/2)(1-(1-s/T)^n)", [](Vessel& v, Coefficients&) -> double& { return v.hull.section_exponent; });
   add("hull.mass", "kg", 50.0, 5000.0, "hull body mass without the foil pairs", [](Vessel& v, Coefficients&) -> double& { return v.hull.mass; });
-  add("hull.lcg", "m", 0.5, 19.5, "centre of gravity aft of the bow", [](Vessel& v, Coefficients&) -> double& { return v.hull.lcg; });
+  add("hull.lcg", "m", 0.5, 19.5, "centre of gravity aft of the bow; also inside the hull, 0 < lcg < hull.length", [](Vessel& v, Coefficients&) -> double& { return v.hull.lcg; });
   add("hull.vcg", "m", 0.0, 3.0, "centre of gravity above the keel", [](Vessel& v, Coefficients&) -> double& { return v.hull.vcg; });
   add("hull.pitch_gyradius", "m", 0.1, 10.0, "pitch radius of gyration about the CG", [](Vessel& v, Coefficients&) -> double& { return v.hull.pitch_gyradius; });
   for (int i = 0; i < 2; ++i) {
     const std::string p = "foil" + std::to_string(i + 1) + ".";
     const std::string which = i == 0 ? "bow foil pair #1" : "stern foil pair #2";
-    add(p + "x", "m", 0.0, 20.0, which + ": shaft (hinge) position aft of the bow", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].x; });
-    add(p + "depth", "m", 0.2, 5.0, which + ": hinge depth below the still waterline at rest", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].depth; });
+    add(p + "x", "m", 0.0, 20.0, which + ": shaft (hinge) position aft of the bow; also within [0, hull.length], the two pairs' swept circles apart", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].x; });
+    add(p + "depth", "m", 0.2, 5.0, which + ": hinge depth below the still waterline at rest; also deep enough that the foil clears the keel over its swing", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].depth; });
     add(p + "span", "m", 0.1, 5.0, which + ": span of one foil", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].span; });
     add(p + "chord", "m", 0.05, 2.0, which + ": chord", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].chord; });
     add(p + "pivot", "-", 0.0, 0.5, which + ": hinge position aft of the leading edge, fraction of chord", [i](Vessel& v, Coefficients&) -> double& { return v.foil[i].pivot; });

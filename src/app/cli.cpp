@@ -1,6 +1,5 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
@@ -433,17 +432,6 @@ void require_distinct_files(CLI::App* sub) {
 
 /// The error text with control characters and bytes that are not UTF-8 text shown as \xNN, so a
 /// binary file's contents quoted in a message do not reach the terminal raw.
-std::string printable(const std::string& s);
-
-/// An error message as printed: printable, and cut at 600 bytes (messages quote the input; most
-/// sites cut their quote with excerpt(), and this bounds the rest: a 100 kB --seed, heading or
-/// CLI11 conversion error was echoed whole; review, session 23).
-std::string bounded(const std::string& s) {
-  constexpr std::size_t kMax = 600;
-  const std::string p = printable(s.size() > 4 * kMax ? s.substr(0, 4 * kMax) : s);
-  return p.size() > kMax ? p.substr(0, kMax - 3) + "..." : p;
-}
-
 std::string printable(const std::string& s) {
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -461,6 +449,15 @@ std::string printable(const std::string& s) {
     }
   }
   return out;
+}
+
+/// An error message as printed: printable, and cut at 600 bytes (messages quote the input; most
+/// sites cut their quote with excerpt(), and this bounds the rest: a 100 kB --seed, heading or
+/// CLI11 conversion error was echoed whole; review, session 23).
+std::string bounded(const std::string& s) {
+  constexpr std::size_t kMax = 600;
+  const std::string p = printable(s.size() > 4 * kMax ? s.substr(0, 4 * kMax) : s);
+  return p.size() > kMax ? p.substr(0, kMax - 3) + "..." : p;
 }
 
 int run_cli(int argc, char** argv) {
@@ -497,24 +494,26 @@ int run_cli(int argc, char** argv) {
   // decimal, blanks around it ignored): CLI11's own conversion took hexadecimal ("--wavelength
   // 0x10" ran a 16 m forecast, "--threads 0x10" 16 threads) and a leading but not a trailing
   // blank (session-23 probe). Integers: decimal digits with an optional sign.
+  auto without_blanks = [](const std::string& v) {
+    const std::size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+    return b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+  };
   const CLI::Validator decimal_number(
-      [](std::string& v) {
-        const std::size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
-        const std::string t = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+      [without_blanks](std::string& v) {
+        const std::string t = without_blanks(v);
         if (t.empty()) return std::string();  // left to NONEMPTY
-        if (!parse_number(t)) return "'" + printable(t.substr(0, 40)) + (t.size() > 40 ? "...": "") + "' is not a finite decimal number";
+        if (!parse_number(t)) return "'" + excerpt(t) + "' is not a finite decimal number";
         v = t;
         return std::string();
       },
       "", "DECIMAL");
   const CLI::Validator decimal_integer(
-      [](std::string& v) {
-        const std::size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
-        const std::string t = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+      [without_blanks](std::string& v) {
+        const std::string t = without_blanks(v);
         if (t.empty()) return std::string();
         const std::size_t d = (t[0] == '+' || t[0] == '-') ? 1 : 0;
         if (d == t.size() || t.find_first_not_of("0123456789", d) != std::string::npos)
-          return "'" + printable(t.substr(0, 40)) + (t.size() > 40 ? "..." : "") + "' is not a decimal integer";
+          return "'" + excerpt(t) + "' is not a decimal integer";
         // Handed on without leading zeros: CLI11 reads a leading 0 as octal ("--max-evals 010"
         // ran 8 evaluations, "--threads 08" was "not an integer"; review). The range is left to
         // the option's own check (a uint64 --seed names its range).

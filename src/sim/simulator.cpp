@@ -237,19 +237,17 @@ Summary run(const Model& m, const State& initial, const RunOptions& opt, State* 
   // the set 0.6 m/s with a negative hull resistance, at 0.2 s it diverged (session 22). Its
   // threshold is stability (RK4's 2.79 on the real axis), not the hinge's accuracy bound, so the
   // default 0.04 s step (rate x step = 1.2) stays one step.
-  const int nsub_carriage =
-      towed ? static_cast<int>(std::ceil(dt * kCarriageRate / kCarriageRateStep - 1e-9))
-          : 1;
+  // Substeps that keep rate x substep within `bound` (the same rounding for every rate below).
+  auto splits_for = [&](double rate, double bound) { return static_cast<int>(std::ceil(dt * rate / bound - 1e-9)); };
+  const int nsub_carriage = towed ? splits_for(kCarriageRate, kCarriageRateStep) : 1;
   // The hull's own fastest rate (Model::hull_rate: heave natural frequency, radiation-damping
   // decay) splits steps by the hinge's accuracy bound: a light hull with heavy radiation damping
   // (hull.mass 50 kg, coef.hull_radiation_damping 20: 74 /s) diverged at the 0.08 s start-up,
   // and at --dt 0.2 the damping x20 alone (23 /s) ran on a wrong state (0.91 against 0.41 m/s at
   // 0.01 s; session-22 probe). The shipped hull's 6.1 /s splits no step up to 0.16 s.
-  const int nsub_hull = static_cast<int>(std::ceil(dt * m.hull_rate / kStopOmegaStep - 1e-9));
+  const int nsub_hull = splits_for(m.hull_rate, kStopOmegaStep);
   const int nsub_free =
-      std::clamp(std::max({static_cast<int>(std::ceil(dt * hinge_rate / kStopOmegaStep - 1e-9)), nsub_carriage,
-                           nsub_hull}),
-                 1, kMaxStopSubsteps);
+      std::clamp(std::max({splits_for(hinge_rate, kStopOmegaStep), nsub_carriage, nsub_hull}), 1, kMaxStopSubsteps);
   const int nsub_stop = std::max(
       nsub_free, std::min(kMaxStopSubsteps, static_cast<int>(std::ceil(dt / stop_substep - 1e-9))));
   // One RK4 step of length h from s (w.a1, w.r1 hold the derivative at s).
